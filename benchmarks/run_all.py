@@ -29,6 +29,9 @@ def main() -> None:
     duration = "3600" if args.quick else "10800"
     sections = [
         ("Single Space@Sea cuboid, JONSWAP Hs 2.5 m Tp 10 s (issue 5a)", run("cuboid_jonswap.py", "--duration", duration)),
+        ("Triple hinged Space@Sea cuboid, full interaction, JONSWAP Hs 2.5 m Tp 10 s (issue 5b)",
+         run("triple_hinged.py", "--duration", duration)),
+        ("Hinged module grids of 2-32 bodies, 1-hour JONSWAP (issue 5c)", run("module_grid.py", "--duration", "3600")),
         ("IEA 15 MW semi-submersible, WAMIT, JONSWAP Hs 4 m Tp 10 s (issue 5d)", run("iea15_semi.py", "--duration", duration)),
         ("rkv65 against RK4 at equal accuracy (issue 5e)", run("integrators.py")),
     ]

@@ -1,6 +1,6 @@
 """The ``flotilla`` command: parses arguments and delegates; user errors exit 1 with a message.
 
-Commands: ``run``, ``examples``, ``rao``, ``stats``, ``plot``, ``bem``.
+Commands: ``run``, ``examples``, ``rao``, ``equilibrium``, ``stats``, ``plot``, ``bem``, ``vlfs``.
 """
 
 from __future__ import annotations
@@ -196,6 +196,67 @@ def cmd_rao(args) -> int:
     return 0
 
 
+def _matrix_text(matrix: np.ndarray, labels: list[str], unit: str) -> list[str]:
+    """Rows of a labelled matrix: one line per row, %11.4g entries (below 1e-10 of the largest: 0)."""
+    matrix = np.where(np.abs(matrix) < 1e-10 * np.abs(matrix).max(initial=0.0), 0.0, matrix) + 0.0
+    dofs = [label.split(".")[-1][:5] for label in labels]
+    width = max(len(label) for label in labels) + 2
+    out = [" " * width + "".join(f"{d:>11}" for d in dofs) + f"   [{unit}]"]
+    for label, row in zip(labels, matrix):
+        out.append(f"{label:<{width}}" + "".join(f"{v:11.4g}" for v in row))
+    return out
+
+
+def _equilibrium_text(eq, model) -> str:
+    lines = [f"Static equilibrium of {model.name!r}: {eq.iterations} Newton iterations; every residual is below "
+             f"{eq.force_tolerance:.3g} N and {eq.moment_tolerance:.3g} N m (1e-6 of the weight "
+             f"{eq.weight:.4g} N, x {eq.length_scale:.3g} m for moments)", "",
+             f"{'body':<12}{'x':>10}{'y':>10}{'z':>10}{'roll':>9}{'pitch':>9}{'yaw':>9}{'dx':>10}{'dy':>10}{'dz':>10}"
+             f"{'|F| res.':>11}{'|M| res.':>11}",
+             f"{'':<12}{'[m]':>10}{'[m]':>10}{'[m]':>10}{'[deg]':>9}{'[deg]':>9}{'[deg]':>9}{'[m]':>10}{'[m]':>10}"
+             f"{'[m]':>10}{'[N]':>11}{'[N m]':>11}"]
+    for b, name in enumerate(eq.body_names):
+        x, angles, d, r = eq.position[b], np.degrees(eq.euler[b]), eq.displacement[b], eq.residual[b]
+        lines.append(f"{name:<12}{x[0]:10.4f}{x[1]:10.4f}{x[2]:10.4f}{angles[0]:9.4f}{angles[1]:9.4f}{angles[2]:9.4f}"
+                     f"{d[0]:10.4f}{d[1]:10.4f}{d[2]:10.4f}{np.abs(r[:3]).max():11.3g}{np.abs(r[3:]).max():11.3g}")
+    if eq.neutral:
+        lines += ["", "No restoring (kept at the start value): " + ", ".join(eq.neutral)]
+    labels = eq.dof_labels
+    unit = "N/m, N/rad; N m/m, N m/rad"
+    lines += ["", "Linearised mooring stiffness K = -dF/dx of the connections at equilibrium "
+              "(rows: forces and moments about the CoGs; columns: translations and rotations, global axes)"]
+    if len(labels) <= 12:
+        lines += _matrix_text(eq.mooring_stiffness, labels, unit)
+    else:
+        lines.append("(each body's 6 x 6 block; the full matrix is in --output)")
+        for b in range(len(eq.body_names)):
+            block = slice(6 * b, 6 * b + 6)
+            lines += _matrix_text(eq.mooring_stiffness[block, block], labels[block], unit)
+    return "\n".join(lines)
+
+
+def cmd_equilibrium(args) -> int:
+    from .model.compile import compile_case
+    from .statics import find_equilibrium
+    output = Path(args.output) if args.output else None
+    if output is not None and output.suffix.lower() not in (".nc", ".yaml", ".yml"):
+        raise FlotillaError(f"--output: {str(output)!r} must end in .nc (netCDF) or .yaml")
+    loaded = _load(args.case, args.example)
+    model = compile_case(loaded, progress=not args.quiet)
+    eq = model.equilibrium if model.equilibrium is not None else find_equilibrium(model)
+    print(_equilibrium_text(eq, model))
+    if output is not None:
+        if output.suffix.lower() == ".nc":
+            from .results.dataset import write_netcdf
+            write_netcdf(eq.to_dataset(), output)
+        else:
+            import yaml
+            output.parent.mkdir(parents=True, exist_ok=True)
+            output.write_text(yaml.safe_dump(eq.to_dict(), sort_keys=False))
+        print(f"\nEquilibrium and stiffness matrices written to {output}")
+    return 0
+
+
 def _check_results(ds, path: str) -> None:
     missing = [name for name in ("time", "body", "dof", "motion") if name not in ds.variables]
     if missing:
@@ -294,6 +355,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frequencies", help="START:STOP:COUNT [rad/s] (default: the database's)")
     p.add_argument("--directions", help="comma-separated wave directions [deg] (default: the case's waves)")
     p.set_defaults(func=cmd_rao)
+    p = sub.add_parser("equilibrium", help="static equilibrium and the linearised mooring stiffness there")
+    case_arguments(p)
+    p.set_defaults(func=cmd_equilibrium)
     p = sub.add_parser("stats", help="statistics of a results file")
     p.add_argument("results")
     p.set_defaults(func=cmd_stats)

@@ -17,6 +17,7 @@ import xarray as xr
 
 from .conventions import euler_from_quaternion
 from .constraints.joints import joint_motion, violation_norms
+from .dynamics.contacts import ContactEvents, contact_outputs, events_table
 from .dynamics.equations import FORCE_SOURCES, EquationsOfMotion
 from .dynamics.state import StateLayout
 from .errors import IntegrationError, ModelError, SimulationError
@@ -93,7 +94,7 @@ def simulate(model: Model, *, progress: Callable[[Progress], None] | None = None
 
     ``engine``: "compiled" (numba kernels and stepping loop, no Python call per step),
     "reference" (the numpy implementation, one Python call per right-hand side), or "auto":
-    compiled unless the model has a Python user force or joints, which need the reference path.
+    compiled unless the model has a Python user force or MoorDyn, which need the reference path.
     ``progress`` is called with a :class:`Progress` (after every step on the reference path,
     after every chunk of simulated time on the compiled one).
     Raises :class:`SimulationError` (when, which body, why) if the run fails numerically.
@@ -102,13 +103,9 @@ def simulate(model: Model, *, progress: Callable[[Progress], None] | None = None
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     if engine == "compiled" and model.user_force is not None:
         raise ValueError("the compiled engine cannot call a Python user force; use engine='reference'")
-    if engine == "compiled" and model.joints.count:
-        raise ValueError(f"the compiled engine does not support joints yet (the model has {model.joints.count}: "
-                         f"{list(model.joints.names)}); use engine='reference' or 'auto'")
     if engine == "compiled" and model.moordyn is not None:
         raise ValueError("the compiled engine cannot call MoorDyn; use engine='reference'")
-    if engine == "reference" or (engine == "auto" and (model.user_force is not None or model.joints.count
-                                                       or model.moordyn is not None)):
+    if engine == "reference" or (engine == "auto" and (model.user_force is not None or model.moordyn is not None)):
         return simulate_reference(model, progress=progress)
     from .simulate_compiled import simulate_compiled
     return simulate_compiled(model, progress=progress)
@@ -122,6 +119,7 @@ def simulate_reference(model: Model, *, progress: Callable[[Progress], None] | N
                                   else options.fixed_step)
     y0 = equations.initial_state()
     equations.start_mooring(y0)
+    events = ContactEvents(model, equations.layout, equations.broken, y0) if equations.has_contacts else None
     duration = settings.duration
     output_times = output_grid(settings)
     n_out = len(output_times)
@@ -157,7 +155,7 @@ def simulate_reference(model: Model, *, progress: Callable[[Progress], None] | N
 
     try:
         result = integrate(equations, (0.0, duration), y0, output_times, options,
-                           on_step=on_step, project=project, on_output=on_output)
+                           on_step=on_step, project=project, on_output=on_output, events=events)
     except IntegrationError as exc:
         y_bad = getattr(exc, "state", None)
         body = None
@@ -175,18 +173,22 @@ def simulate_reference(model: Model, *, progress: Callable[[Progress], None] | N
         attributes["joint_step_violation_max_m"] = float(equations.step_violation[0])
         attributes["joint_step_violation_max_rad"] = float(equations.step_violation[1])
     return results_dataset(model, options, result.y, forces, tensions, attributes, joint_forces=reactions,
-                           line_tensions=line_tensions, line_names=line_names)
+                           line_tensions=line_tensions, line_names=line_names,
+                           event_log=events.log if events is not None else ())
 
 
 def results_dataset(model: Model, options: IntegrationOptions, y_out: np.ndarray, forces: np.ndarray,
                     tensions: np.ndarray, attributes: dict, joint_forces: np.ndarray | None = None,
-                    line_tensions: np.ndarray | None = None, line_names: tuple[str, ...] | None = None
-                    ) -> xr.Dataset:
+                    line_tensions: np.ndarray | None = None, line_names: tuple[str, ...] | None = None,
+                    event_log=()) -> xr.Dataset:
     """The results dataset of a run from its output states (n_out, n_y) and force records.
 
     ``joint_forces`` (n_out, n_joints, 6): the joints' reactions (zeros if None); the joints'
     free coordinates are computed here from the states, and the largest constraint violation
     at the outputs is recorded in the attributes ``joint_violation_max_m`` / ``_rad``.
+    ``event_log``: the run's events, rows (time, kind, object, value) (``dynamics.contacts``);
+    the hawsers' tensions (after the other lines in ``line_tension``, equal at both ends), the
+    fenders' forces and deflections are computed here from the output states.
     """
     settings = model.settings
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
@@ -224,14 +226,21 @@ def results_dataset(model: Model, options: IntegrationOptions, y_out: np.ndarray
         "radiation_kernel_time_step_s": float(model.radiation.time_step),
         "real_time_factor": float(settings.duration / wall) if wall > 0 else float("inf"),
     }
+    contacts = contact_outputs(model, layout, y_out, output_times, event_log)
+    line_names = model.catenaries.names if line_names is None else line_names
+    if line_tensions is None:
+        line_tensions = np.zeros((n_out, len(line_names), 2))
+    line_tensions = np.concatenate([np.reshape(line_tensions, (n_out, len(line_names), 2)),
+                                    np.repeat(contacts["hawser_tension"][:, :, None], 2, axis=2)], axis=1)
     return build_dataset(time=output_times, body_names=model.body_names, motion=motion, velocity=velocity,
                          wave_elevation=eta, connection_names=model.springs.names,
                          connection_force=tensions, force=forces, sources=FORCE_SOURCES,
                          attributes=attributes, joint_names=joints.names, joint_types=joints.type_names,
                          joint_motion_units=joints.motion_units, joint_force=joint_forces,
                          joint_motion=joint_coordinate,
-                         line_names=model.catenaries.names if line_names is None else line_names,
-                         line_tension=line_tensions)
+                         line_names=tuple(line_names) + model.hawsers.names, line_tension=line_tensions,
+                         fender_names=model.fenders.names, fender_force=contacts["fender_force"],
+                         fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log))
 
 
 def output_grid(settings) -> np.ndarray:

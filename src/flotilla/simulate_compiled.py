@@ -10,8 +10,10 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from .dynamics.compiled import NO_CACHE, N_SOURCES, breakdown_kernel, history_capacity, pack_model, rhs_kernel
+from .dynamics.compiled import (NO_CACHE, N_SOURCES, breakdown_kernel, history_capacity, pack_model, project_model,
+                                rhs_kernel)
 from .dynamics import stepping
+from .dynamics.equations import warn_initial_violation
 from .dynamics.state import StateLayout
 from .errors import SimulationError
 from .integrate import METHODS
@@ -35,6 +37,12 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
     history = np.zeros((history_capacity(model, step_limit), model.n_dofs))
     count = np.zeros(1, dtype=np.int64)
     y = layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)
+    joint_violation = np.zeros(2)     # [m, rad] largest violation before a projection
+    if model.joints.count:            # as EquationsOfMotion.initial_state
+        stepping._normalise(y, model.n_bodies)
+        project_model(arrays, y, joint_violation)
+        warn_initial_violation(joint_violation)
+        joint_violation[:] = 0.0
     history[0] = y[layout.velocity]
     count[0] = 1
     user = np.zeros((model.n_bodies, 6))
@@ -51,9 +59,10 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
     forces = np.zeros((n_out, model.n_bodies, 6, N_SOURCES))
     tensions = np.zeros((n_out, model.springs.count))
     line_tensions = np.zeros((n_out, model.catenaries.count, 2))
+    reactions = np.zeros((n_out, model.joints.count, 6))
     y_out[0] = y
     breakdown_kernel(0.0, y, arrays, history, count, user, forces[0], tensions[0], line_warm, line_error,
-                     line_tensions[0])
+                     line_tensions[0], reactions[0])
     counters = np.array([0, 0, 1, 1], dtype=np.int64)
 
     if adaptive:
@@ -86,7 +95,7 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
             float(options.max_step) if np.isfinite(options.max_step) else 1e300, options.min_step,
             float(options.fixed_step or 0.0), duration, stop, options.max_steps, y, f, clock, counters,
             history, count, user, output_times, y_out, forces, tensions, bad_body, line_warm, line_error,
-            line_tensions)
+            line_tensions, reactions, joint_violation)
 
     run(0.0)   # compiles (or loads from the cache) outside the timed loop; returns at once
     started = _time.perf_counter()
@@ -106,7 +115,20 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
                   "integrator_rejected_steps": int(counters[1]),
                   "integrator_rhs_evaluations": int(counters[2]),
                   "integration_wall_time_s": float(wall)}
-    return results_dataset(model, options, y_out, forces, tensions, attributes, line_tensions=line_tensions)
+    if model.joints.count:   # the drift of one step, before it was projected away
+        attributes["joint_step_violation_max_m"] = float(joint_violation[0])
+        attributes["joint_step_violation_max_rad"] = float(joint_violation[1])
+    return results_dataset(model, options, y_out, forces, tensions, attributes, joint_forces=reactions,
+                           line_tensions=line_tensions, event_log=_event_log(arrays))
+
+
+def _event_log(arrays) -> np.ndarray:
+    """The events the run recorded (rows time, kind, object, value; ``dynamics.contacts``)."""
+    recorded, dropped = arrays.contacts.count
+    if dropped:
+        import warnings
+        warnings.warn(f"{recorded + dropped} events, only the first {recorded} are in the results", stacklevel=3)
+    return arrays.contacts.log[:recorded].copy()
 
 
 def _raise_line_error(model: Model, layout: StateLayout, y: np.ndarray, line_error: np.ndarray, t: float) -> None:

@@ -9,7 +9,8 @@ coordinates of the bodies at rest (before any initial displacement). The referen
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+import re
+from typing import Annotated, ClassVar, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -250,7 +251,147 @@ class CatenaryConnection(Strict):
         return [LineSegmentSpec(length=self.length, weight=self.weight, stiffness=self.stiffness)]
 
 
-Connection = Annotated[Union[SpringConnection, CatenaryConnection], Field(discriminator="type")]
+def _table_message(message: str, x_name: str, y_name: str) -> str:
+    """A message of ``forces.tables`` with its columns ``x``, ``y`` called by their case-file keys."""
+    message = message.split(": ", 1)[-1]
+    message = re.sub(r"\bx_max\b", "valid_to", message)
+    return re.sub(r"\by\b", y_name, re.sub(r"\bx\b", x_name, message))
+
+
+class _CurveSpec(Strict):
+    """A characteristic: a table of the argument (in m or in %) against the load, or a polynomial
+    ``sum c_k x^k`` of either argument, valid up to ``valid_to`` (linear beyond)."""
+
+    _ARGUMENTS: ClassVar[tuple[str, str]] = ("", "")
+    _LOAD: ClassVar[str] = ""
+
+    polynomial: Annotated[list[FiniteFloat], Field(min_length=1)] | None = None
+    of: str | None = None
+    valid_to: PositiveFloat | None = None
+
+    def _given(self) -> list[str]:
+        return [k for k in (*self._ARGUMENTS, "polynomial") if getattr(self, k) is not None]
+
+    @model_validator(mode="after")
+    def _one_curve(self):
+        from ..forces.tables import check_polynomial, check_table
+        given = self._given()
+        load = getattr(self, self._LOAD)
+        if len(given) != 1:
+            raise ValueError(f"give exactly one of {list(self._ARGUMENTS)} (a table, with {self._LOAD!r}) or "
+                             f"'polynomial' (coefficients c_1..c_K of sum c_k x^k); got {given or 'none'}")
+        if given[0] == "polynomial":
+            if load is not None or self.of not in self._ARGUMENTS:
+                raise ValueError(f"a polynomial needs 'of' = one of {list(self._ARGUMENTS)} (its argument) "
+                                 f"and no {self._LOAD!r} table")
+            try:
+                check_polynomial(self.polynomial, "", math.inf if self.valid_to is None else self.valid_to)
+            except ValueError as exc:
+                raise ValueError(_table_message(str(exc), self.of, self._LOAD)) from None
+        else:
+            if load is None or self.of is not None or self.valid_to is not None:
+                raise ValueError(f"a table {given[0]!r} needs {self._LOAD!r} (same length), and no 'of' or 'valid_to'")
+            try:
+                check_table(getattr(self, given[0]), load, "")
+            except ValueError as exc:
+                raise ValueError(_table_message(str(exc), given[0], self._LOAD)) from None
+        return self
+
+    @property
+    def argument(self) -> str:
+        """The argument's key: the first of ``_ARGUMENTS`` (in m) or the second (in %)."""
+        given = self._given()[0]
+        return self.of if given == "polynomial" else given
+
+    def curve(self):
+        """The :class:`~flotilla.forces.tables.Curve`."""
+        from ..forces.tables import Curve
+        if self.polynomial is not None:
+            return Curve.polynomial(self.polynomial, x_max=self.valid_to)
+        return Curve.table(getattr(self, self.argument), getattr(self, self._LOAD))
+
+
+class TensionCurve(_CurveSpec):
+    """Tension [N] against the elongation [m] or the strain [% of the unstretched length]."""
+
+    _ARGUMENTS: ClassVar[tuple[str, str]] = ("elongation", "strain_percent")
+    _LOAD: ClassVar[str] = "tension"
+
+    elongation: list[FiniteFloat] | None = None
+    strain_percent: list[FiniteFloat] | None = None
+    tension: list[FiniteFloat] | None = None
+
+
+class FenderCurve(_CurveSpec):
+    """Reaction [N] against the deflection [m] or [% of the fender's height]."""
+
+    _ARGUMENTS: ClassVar[tuple[str, str]] = ("deflection", "deflection_percent")
+    _LOAD: ClassVar[str] = "force"
+
+    deflection: list[FiniteFloat] | None = None
+    deflection_percent: list[FiniteFloat] | None = None
+    force: list[FiniteFloat] | None = None
+
+
+class HawserConnection(Strict):
+    """Hawser or mooring line, tension only, with a nonlinear ``tension_curve``: from ``point`` on
+    ``body`` to a fixed ``anchor`` (bollard) or to ``to_point`` on ``to_body`` (global at rest
+    [m]); linear ``damping`` [N s/m] along the line while taut; ``pretension`` [N] or
+    ``unstretched_length`` [m]; ``breaking_load`` [N]: the line fails at that tension."""
+
+    type: Literal["hawser"]
+    name: Annotated[str, Field(min_length=1)]
+    body: str
+    point: Vector3
+    anchor: Vector3 | None = None
+    to_body: str | None = None
+    to_point: Vector3 | None = None
+    tension_curve: TensionCurve
+    damping: NonNegativeFloat = 0.0
+    pretension: NonNegativeFloat | None = None
+    unstretched_length: PositiveFloat | None = None
+    breaking_load: PositiveFloat | None = None
+
+    @model_validator(mode="after")
+    def _ends(self):
+        if (self.anchor is None) == (self.to_body is None):
+            raise ValueError("give either 'anchor' (a fixed bollard) or 'to_body' with 'to_point'")
+        if self.to_body is not None and self.to_point is None:
+            raise ValueError("'to_body' needs 'to_point' (global coordinates at t = 0)")
+        if self.pretension is not None and self.unstretched_length is not None:
+            raise ValueError("give 'pretension' or 'unstretched_length', not both")
+        return self
+
+
+class FenderConnection(Strict):
+    """Fender, compression only: ``point`` on ``body`` meets a fender mounted on the plane through
+    ``plane_point`` with unit ``plane_normal`` (pointing from the fender towards ``body``), fixed
+    to the earth or moving with ``plane_body``; ``height`` [m] uncompressed; ``force_curve``;
+    viscous ``damping`` [N s/m]; Coulomb ``friction`` regularised by ``friction_velocity`` [m/s]."""
+
+    type: Literal["fender"]
+    name: Annotated[str, Field(min_length=1)]
+    body: str
+    point: Vector3
+    plane_point: Vector3
+    plane_normal: Vector3
+    plane_body: str | None = None
+    height: PositiveFloat
+    force_curve: FenderCurve
+    damping: NonNegativeFloat = 0.0
+    friction: NonNegativeFloat = 0.0
+    friction_velocity: PositiveFloat = 0.01
+
+    @field_validator("plane_normal")
+    @classmethod
+    def _non_zero(cls, value):
+        if not any(v != 0 for v in value):
+            raise ValueError("the normal must be a non-zero vector")
+        return value
+
+
+Connection = Annotated[Union[SpringConnection, CatenaryConnection, HawserConnection, FenderConnection],
+                       Field(discriminator="type")]
 
 
 # -- joints -----------------------------------------------------------------------------------
@@ -298,16 +439,81 @@ class BallJoint(JointBase):
 Joint = Annotated[Union[HingeJoint, PrismaticJoint, FixedJoint, BallJoint], Field(discriminator="type")]
 
 
-class MoorDynSettings(Strict):
-    """Dynamic mooring lines computed by MoorDyn v2: its input file (whose BODIES section lists
-    one ``Coupled`` body per coupled Flotilla body, reference point at that body's centre of
-    gravity), the Flotilla bodies coupled to MoorDyn's bodies 1, 2, ... (default: every body
-    that is not dry, in case order), and the coupling interval [s] (MoorDyn is advanced once
-    per accepted step of at most this length; its force is held in between)."""
+class MoorDynLineType(Strict):
+    """A MoorDyn line type: volume-equivalent diameter [m], mass per length in air [kg/m],
+    axial stiffness EA [N], internal damping [N s] (negative: -zeta, the fraction of critical
+    damping of a segment's axial mode), normal/tangential added-mass (can, cat) and drag (cdn,
+    cdt) coefficients on that diameter, bending stiffness EI [N m^2]."""
 
-    input_file: str
+    name: Annotated[str, Field(min_length=1)]
+    diameter: PositiveFloat
+    mass_per_length: PositiveFloat
+    ea: PositiveFloat
+    damping: FiniteFloat = -0.8
+    can: NonNegativeFloat = 1.0
+    cat: NonNegativeFloat = 0.0
+    cdn: NonNegativeFloat = 1.2
+    cdt: NonNegativeFloat = 0.2
+    ei: NonNegativeFloat = 0.0
+
+
+class MoorDynLine(Strict):
+    """A dynamic line from a fixed ``anchor`` (global [m]) to ``fairlead`` on ``body`` (global
+    at rest [m]): line type name, unstretched ``length`` [m], number of lumped-mass segments."""
+
+    name: Annotated[str, Field(min_length=1)]
+    type: str
+    body: str
+    fairlead: Vector3
+    anchor: Vector3
+    length: PositiveFloat
+    segments: Annotated[int, Field(ge=1)] = 20
+
+
+class MoorDynSettings(Strict):
+    """Dynamic mooring lines computed by MoorDyn v2, given either as
+
+    - ``input_file``: a MoorDyn v2 input file (whose BODIES section lists one ``Coupled`` body
+      per coupled Flotilla body, reference point at that body's centre of gravity) and
+      ``bodies``, the Flotilla bodies coupled to MoorDyn's bodies 1, 2, ... (default: every
+      body that is not dry, in case order); or
+    - ``line_types`` and ``lines`` in the case file (Flotilla writes the MoorDyn input; water
+      density, gravity and depth come from ``environment``) with MoorDyn ``options`` (``dtM``,
+      ``kBot``, ``cBot``, ``TmaxIC``, ...);
+
+    the coupling interval [s] (MoorDyn is advanced once per accepted step of at most this
+    length; its force is held in between), and a settling time [s] during which the lines move
+    with the bodies held at their initial position before the simulation starts (for lines whose
+    static initial condition MoorDyn cannot solve, typically long grounded chains)."""
+
+    input_file: str | None = None
     bodies: list[str] | None = None
+    line_types: list[MoorDynLineType] | None = None
+    lines: Annotated[list[MoorDynLine], Field(min_length=1)] | None = None
+    options: dict[str, Union[FiniteFloat, str]] = {}
     coupling_interval: PositiveFloat = 0.1
+    settle_time: NonNegativeFloat = 0.0
+
+    @model_validator(mode="after")
+    def _one_description(self):
+        if (self.input_file is None) == (self.lines is None):
+            raise ValueError("give either 'input_file' (a MoorDyn v2 input file) or 'lines' with 'line_types'")
+        if self.lines is not None:
+            if not self.line_types:
+                raise ValueError("'lines' need 'line_types'")
+            if self.bodies is not None:
+                raise ValueError("'bodies' is for 'input_file' only: with 'lines', each line names its body")
+            types = [t.name for t in self.line_types]
+            for k, line in enumerate(self.lines):
+                if line.type not in types:
+                    raise ValueError(f"lines[{k}].type: unknown line type {line.type!r}; defined: {types}")
+            names = [line.name for line in self.lines]
+            repeated = sorted({n for n in names if names.count(n) > 1})
+            if repeated:
+                raise ValueError(f"line names must be unique; repeated: {repeated}")
+        elif self.line_types is not None or self.options:
+            raise ValueError("'line_types' and 'options' go with 'lines', not with 'input_file'")
+        return self
 
 
 # -- waves ------------------------------------------------------------------------------------
@@ -367,6 +573,7 @@ class Simulation(Strict):
     time_step: PositiveFloat | None = None
     max_step: PositiveFloat | None = None
     radiation: Literal["auto", "convolution", "state_space"] = "auto"
+    start_from: Literal["rest", "equilibrium"] = "rest"
 
     @model_validator(mode="after")
     def _steps(self):

@@ -16,6 +16,9 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from ..constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_reactions, joint_terms,
+                                         rotate_quaternion, split_norms_kernel)
+from .contacts import accumulate_contacts, contact_arrays
 from ..forces.damping import accumulate_damping
 from ..forces.excitation_grid import evaluate_grid, synthesise
 from ..forces.hydrostatic import accumulate_hydrostatic
@@ -38,6 +41,8 @@ ModelArrays = namedtuple("ModelArrays", [
     "line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
     "line_weight", "line_stiffness", "line_joint_load", "line_on_seabed", "line_friction", "line_max_strain",
     "line_tolerance", "line_max_iterations",
+    "joints",
+    "contacts",
 ])
 """Flat arrays of a compiled model (see :func:`pack_model` for shapes and units)."""
 
@@ -85,6 +90,8 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
         conv_time_step=float(radiation.time_step), has_convolution=has_convolution,
         **_state_space_arrays(radiation.state_space),
         **dict(zip(LINE_FIELDS, model.catenaries.kernel_arguments())),
+        joints=joint_arrays(model.joints),
+        contacts=contact_arrays(model),
     )
 
 
@@ -168,6 +175,8 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
     accumulate_springs(m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b,
                        m.spring_stiffness, m.spring_relaxation_length, m.spring_tension_only,
                        position, rotation, forces[:, :, 3], tensions)
+    accumulate_joint_actuators(m.joints, position, rotation, velocity, forces[:, :, 3])
+    accumulate_contacts(m.contacts, position, rotation, velocity, forces[:, :, 3])
     accumulate_damping(m.damping_linear, m.damping_quadratic, velocity, forces[:, :, 4])
     if m.line_length.shape[0] > 0:
         failed, status = accumulate_catenary(
@@ -199,28 +208,126 @@ def _state_space_output(m, y, mu):
 
 
 @njit(cache=True)
-def _accelerations(m, rotation, velocity, applied, mu, acceleration):
-    """Solve (M_rb(S) + A_inf) nu' = applied + gyroscopic - mu; applied (n,)."""
-    b_count = m.n_bodies
-    n = 6 * b_count
-    matrix = m.added_mass.copy()
-    rhs = np.empty(n)
-    for b in range(b_count):
+def mass_matrix_kernel(m, rotation, matrix):
+    """``M_rb(S) + A_inf`` (6B, 6B) into matrix (``EquationsOfMotion.mass_matrix``)."""
+    matrix[:] = m.added_mass
+    for b in range(m.n_bodies):
         S = rotation[b]
         ig = S @ m.inertia[b] @ S.T
-        o = velocity[b, 3:6]
-        lw = ig @ o
         i = 6 * b
         for k in range(3):
             matrix[i + k, i + k] += m.mass[b]
             for l in range(3):
                 matrix[i + 3 + k, i + 3 + l] += ig[k, l]
+
+
+@njit(cache=True)
+def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers):
+    """Solve (M_rb(S) + A_inf) nu' = applied + gyroscopic - mu; applied (n,). With joints the
+    augmented system of ``EquationsOfMotion._constrained`` (Baumgarte's stabilisation), with the
+    constraint Jacobian into J (m, n) and the multipliers lambda into multipliers (m,)."""
+    b_count = m.n_bodies
+    n = 6 * b_count
+    rows = multipliers.shape[0]
+    system = np.zeros((n + rows, n + rows))
+    right = np.empty(n + rows)
+    matrix = system[:n, :n]
+    mass_matrix_kernel(m, rotation, matrix)
+    for b in range(b_count):
+        ig = rotation[b] @ m.inertia[b] @ rotation[b].T
+        o = velocity[b, 3:6]
+        lw = ig @ o
+        i = 6 * b
         gyro = (-(o[1] * lw[2] - o[2] * lw[1]), -(o[2] * lw[0] - o[0] * lw[2]), -(o[0] * lw[1] - o[1] * lw[0]))
         for k in range(6):
-            rhs[i + k] = applied[i + k] - mu[i + k]
+            right[i + k] = applied[i + k] - mu[i + k]
         for k in range(3):
-            rhs[i + 3 + k] += gyro[k]
-    acceleration[:] = np.linalg.solve(matrix, rhs)
+            right[i + 3 + k] += gyro[k]
+    if rows == 0:
+        acceleration[:] = np.linalg.solve(matrix, right)
+        return
+    jt = m.joints
+    Q = np.empty(rows)
+    phi = np.empty(rows)
+    joint_terms(jt, position, rotation, velocity, J, Q, phi)
+    nu = velocity.ravel()
+    for r in range(rows):
+        rate = 0.0
+        for k in range(n):
+            system[n + r, k] = J[r, k]
+            system[k, n + r] = -J[r, k]
+            rate += J[r, k] * nu[k]
+        right[n + r] = Q[r] - 2.0 * jt.alpha * rate - jt.beta ** 2 * phi[r]
+    solution = np.linalg.solve(system, right)
+    acceleration[:] = solution[:n]
+    multipliers[:] = solution[n:]
+
+
+@njit(cache=True)
+def _gauss_newton_step(J, phi, weight, y, b_count, X):
+    """X = W^-1 J^T; positions and quaternions of y moved by dx = -X (J X)^-1 phi."""
+    X[:] = np.linalg.solve(weight, J.T)
+    dx = -(X @ np.linalg.solve(J @ X, phi))
+    for b in range(b_count):
+        for i in range(3):
+            y[3 * b + i] += dx[6 * b + i]
+        rotate_quaternion(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], dx[6 * b + 3:6 * b + 6])
+
+
+@njit(cache=True)
+def project_kernel(jt, b_count, y, weight, before, tolerance=1e-12, quadratic=1e-6, max_iterations=8):
+    """Compiled :func:`~flotilla.constraints.joints.project_state`: y (positions, quaternions,
+    then velocities) projected onto the joints in place, weight W (6B, 6B) the mass matrix;
+    before (2,) = the largest violation [m, rad] of y before the correction."""
+    rows = jt.offsets[-1]
+    n = 6 * b_count
+    position = np.empty((b_count, 3))
+    rotation = np.empty((b_count, 3, 3))
+    velocity = np.zeros((b_count, 6))          # J and phi do not depend on it (Q is not used)
+    J = np.empty((rows, n))
+    Q = np.empty(rows)
+    phi = np.empty(rows)
+    X = np.empty((n, rows))
+    have_x = False
+    for iteration in range(max_iterations):
+        for b in range(b_count):
+            for i in range(3):
+                position[b, i] = y[3 * b + i]
+            quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation[b])
+        joint_terms(jt, position, rotation, velocity, J, Q, phi)
+        if iteration == 0:
+            split_norms_kernel(jt, phi, before)
+        size = np.max(np.abs(phi)) if rows > 0 else 0.0
+        have_x = False
+        if size <= tolerance:
+            break
+        _gauss_newton_step(J, phi, weight, y, b_count, X)
+        have_x = True
+        if size <= quadratic:
+            break
+    if not have_x:
+        X[:] = np.linalg.solve(weight, J.T)
+    nu = y[7 * b_count:13 * b_count].copy()
+    correction = X @ np.linalg.solve(J @ X, J @ nu)
+    for k in range(n):
+        y[7 * b_count + k] = nu[k] - correction[k]
+
+
+@njit(cache=True)
+def project_model(m, y, before):
+    """``EquationsOfMotion.project`` after the normalisation: y (normalised quaternions) moved
+    onto the joints in place, mass-weighted with ``M_rb(S) + A_inf`` at y; before (2,) the
+    violation [m, rad] before (zeros without joints)."""
+    b_count = m.n_bodies
+    if m.joints.offsets[-1] == 0:
+        before[:] = 0.0
+        return
+    rotation = np.empty((b_count, 3, 3))
+    for b in range(b_count):
+        quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation[b])
+    weight = np.empty((6 * b_count, 6 * b_count))
+    mass_matrix_kernel(m, rotation, weight)
+    project_kernel(m.joints, b_count, y, weight, before)
 
 
 NO_CACHE = np.zeros(3)
@@ -253,7 +360,8 @@ def rhs_kernel(t, y, m, history, count, user, dy, step_cache, cache, line_warm, 
             applied[6 * b + i] = (forces[b, i, 0] + forces[b, i, 2] + forces[b, i, 3] + forces[b, i, 4]
                                   + user[b, i])
     acceleration = np.empty(n)
-    _accelerations(m, rotation, velocity, applied, mu, acceleration)
+    rows = m.joints.offsets[-1]
+    _accelerations(m, position, rotation, velocity, applied, mu, acceleration, np.empty((rows, n)), np.empty(rows))
     for b in range(b_count):
         for i in range(3):
             dy[3 * b + i] = velocity[b, i]
@@ -273,9 +381,11 @@ def rhs_kernel(t, y, m, history, count, user, dy, step_cache, cache, line_warm, 
 
 
 @njit(cache=True)
-def breakdown_kernel(t, y, m, history, count, user, forces, tensions, line_warm, line_error, line_tension):
-    """Forces by source (B, 6, N_SOURCES) and spring tensions at (t, y), as
-    ``EquationsOfMotion.force_breakdown``: the radiation source is ``-A_inf nu' - mu``."""
+def breakdown_kernel(t, y, m, history, count, user, forces, tensions, line_warm, line_error, line_tension,
+                     reactions):
+    """Forces by source (B, 6, N_SOURCES), spring tensions and the joint reactions (n_joints, 6)
+    [N, N m] at (t, y), as ``EquationsOfMotion.force_breakdown(..., reactions=True)``: the
+    radiation source is ``-A_inf nu' - mu``."""
     b_count = m.n_bodies
     n = 6 * b_count
     position = np.empty((b_count, 3))
@@ -292,7 +402,11 @@ def breakdown_kernel(t, y, m, history, count, user, forces, tensions, line_warm,
             forces[b, i, 5] = user[b, i]
             applied[6 * b + i] = forces[b, i, 0] + forces[b, i, 2] + forces[b, i, 3] + forces[b, i, 4] + user[b, i]
     acceleration = np.empty(n)
-    _accelerations(m, rotation, velocity, applied, mu, acceleration)
+    rows = m.joints.offsets[-1]
+    J = np.empty((rows, n))
+    multipliers = np.empty(rows)
+    _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers)
+    joint_reactions(m.joints, rotation, J, multipliers, reactions)
     radiation = -(m.added_mass @ acceleration) - mu
     for b in range(b_count):
         for i in range(6):

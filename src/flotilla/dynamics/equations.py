@@ -36,6 +36,7 @@ returns it per joint (``reaction_on_second_body``).
 from __future__ import annotations
 
 import logging
+import warnings
 
 import numpy as np
 
@@ -49,12 +50,21 @@ from ..constraints.joints import (constraint_terms, joint_actuator_force, projec
                                   reaction_on_second_body, split_norms)
 from ..model.model import Model
 from ..radiation.convolution import ConvolutionMemory
+from .contacts import contact_force
 from .state import Kinematics, StateLayout
 
 log = logging.getLogger(__name__)
 
 FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user")
 """Names of the force contributions in ``force(time, body, dof, source)``."""
+
+
+def warn_initial_violation(violation: np.ndarray) -> None:
+    """Log a warning if the initial state violated the joints by more than 1e-9 (m, rad) before
+    it was projected onto them (both engines)."""
+    if np.any(violation > 1e-9):
+        log.warning("the initial conditions violate the joints by up to %.3g m, %.3g rad; they were "
+                    "projected onto the joints (mass-weighted least change)", *violation)
 
 
 class EquationsOfMotion:
@@ -80,23 +90,35 @@ class EquationsOfMotion:
         """Constraint multipliers lambda of the latest right-hand-side evaluation."""
         self.step_violation = np.zeros(2)
         """Largest violation [m, rad] a state had before :meth:`project` corrected it."""
+        self.broken = model.hawsers.no_breaks()
+        """(n_hawsers,) bool: the lines that have failed (set by the break events, ``dynamics.contacts``)."""
+        self.has_contacts = model.hawsers.count + model.fenders.count > 0
 
     # -- state --------------------------------------------------------------------------------
     def start_mooring(self, y0: np.ndarray) -> None:
-        """Start MoorDyn (if the model uses it) at the initial state: a copy of its input file in
-        a temporary folder (MoorDyn writes its logs beside the input), static lines at t = 0."""
+        """Start MoorDyn (if the model uses it) at the initial state: its input written to a
+        temporary folder (MoorDyn writes its logs beside the input), static lines at t = 0 (or,
+        with a settling time, lines released at -settle_time with the bodies held, reaching
+        t = 0 in equal steps of at most the coupling interval)."""
         if self.model.moordyn is None:
             return
-        import shutil
         import tempfile
         from pathlib import Path
         from ..lines.moordyn_coupling import MoorDynSystem
         coupling = self.model.moordyn
         self._moordyn_folder = tempfile.TemporaryDirectory(prefix="flotilla-moordyn-")
-        copy = Path(self._moordyn_folder.name) / Path(coupling.input_file).name
-        shutil.copyfile(coupling.input_file, copy)
+        copy = Path(self._moordyn_folder.name) / coupling.file_name
+        copy.write_text(coupling.input_text)
         self.mooring = MoorDynSystem(copy, body_indices=list(coupling.body_indices))
-        self.mooring.initialise(0.0, self.layout.kinematics(y0))
+        kinematics = self.layout.kinematics(y0)
+        settle = coupling.settle_time
+        with warnings.catch_warnings():
+            if settle > 0.0:   # the settling replaces MoorDyn's static solve: no warning about it
+                warnings.simplefilter("ignore", RuntimeWarning)
+            self.mooring.initialise(-settle, kinematics)
+        steps = int(np.ceil(settle / coupling.coupling_interval - 1e-9))
+        for k in range(steps):    # bodies held at their initial position, lines settle
+            self.mooring.step(-settle + settle * (k + 1) / steps, kinematics)
 
     def close(self) -> None:
         """Release MoorDyn, if any."""
@@ -110,9 +132,7 @@ class EquationsOfMotion:
         y0 = self.layout.pack(m.initial_position, m.initial_quaternion, m.initial_velocity)
         if self.has_joints:
             y0 = self.project(y0)
-            if np.any(self.step_violation > 1e-9):
-                log.warning("the initial conditions violate the joints by up to %.3g m, %.3g rad; they were "
-                            "projected onto the joints (mass-weighted least change)", *self.step_violation)
+            warn_initial_violation(self.step_violation)
             self.step_violation[:] = 0.0
         self.memory.start(y0[self._velocity])
         return y0
@@ -148,6 +168,8 @@ class EquationsOfMotion:
             forces["connections"] = forces["connections"] + joint_actuator_force(m.joints, kinematics)
         if m.catenaries.count:
             forces["connections"] = forces["connections"] + self.line_forces(kinematics)[0]
+        if self.has_contacts:
+            forces["connections"] = forces["connections"] + contact_force(m, kinematics, self.broken)
         if self.mooring is not None:
             forces["connections"] = forces["connections"] + self.mooring.force
         forces["user"] = (user_force(m.user_force, m.body_names, t, kinematics)
@@ -252,7 +274,8 @@ class EquationsOfMotion:
     def line_names(self) -> tuple[str, ...]:
         names = tuple(self.model.catenaries.names)
         if self.mooring is not None:
-            names += tuple(f"moordyn_line{k + 1}" for k in range(len(self.mooring.fairlead_tensions())))
+            names += self.model.moordyn.line_names or tuple(
+                f"moordyn_line{k + 1}" for k in range(len(self.mooring.fairlead_tensions())))
         return names
 
     def force_breakdown(self, t: float, y: np.ndarray, reactions: bool = False):

@@ -2,7 +2,7 @@
 
 The same algorithm as the reference :func:`flotilla.integrate.integrate` (explicit Runge-Kutta
 with an embedded error estimate, the tableau's continuous extension for output, quaternion
-renormalisation after every accepted step) with the radiation history updated after each
+renormalisation and, with joints, the projection onto them after every accepted step) with the radiation history updated after each
 accepted step and the force breakdown recorded at each output time, all without a Python call
 per step. :func:`advance` runs until a stop time and returns a status, so the caller can show
 progress between chunks and turn a failure into a message.
@@ -15,7 +15,8 @@ from numba import njit
 
 from ..integrate.runge_kutta import FACTOR_MAX, FACTOR_MIN, SAFETY
 from ..radiation.convolution import append_history_kernel, history_cache_kernel
-from .compiled import breakdown_kernel, quaternion_matrix, rhs_kernel
+from .compiled import breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
+from .event_location import dense_state, fire_events, locate_events
 
 # status codes returned by advance
 RUNNING = 0          # reached the chunk's stop time
@@ -65,14 +66,17 @@ def _normalise(y, b_count):
 @njit(cache=True)
 def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_step, fixed_step,
             t_end, t_stop, max_steps, y, f, clock, counters, history, count, user,
-            output_times, y_out, forces_out, tensions_out, bad_body, line_warm, line_error, lines_out):
+            output_times, y_out, forces_out, tensions_out, bad_body, line_warm, line_error, lines_out,
+            reactions_out, joint_violation):
     """Advance (clock[0] = t, clock[1] = h) from t to min(t_stop, t_end).
 
     Tableau: A (s, s), b (s,), e (s,) = b - b_hat (zeros for a fixed-step method), c (s,),
     beta (M, s + 1) continuous-extension coefficients. y, f (n_y,): state and f(t, y), updated
     in place. counters: [steps, rejected, rhs evaluations, next output index]. Outputs are
     written at output_times into y_out (n_out, n_y), forces_out (n_out, B, 6, 6) and
-    tensions_out (n_out, n_springs). Returns a status code (module constants); on failure the
+    tensions_out (n_out, n_springs), the joint reactions into reactions_out (n_out, n_joints, 6).
+    With joints every accepted state is projected onto them (``EquationsOfMotion.project``) and
+    joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a status code (module constants); on failure the
     time is clock[0] and the body bad_body[0] (or -1).
     """
     s = b.shape[0]
@@ -85,9 +89,11 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
     f_new = np.empty(n)
     raw_end = np.empty(n)
     out_row = np.empty(n)
+    end_delta = np.empty(n)
     n_out = output_times.shape[0]
     step_cache = np.zeros(3)
     cache = np.zeros((4, 6 * m.n_bodies))
+    before = np.zeros(2)
     t = clock[0]
     h = clock[1]
     previous_rejected = False
@@ -162,6 +168,10 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
         for i in range(n):
             raw_end[i] = y_new[i]
         _normalise(y_new, b_count)
+        if m.joints.offsets[-1] > 0:
+            project_model(m, y_new, before)
+            for i in range(2):
+                joint_violation[i] = max(joint_violation[i], before[i])
         status = _check(m, y_new, bad_body)
         if status != 0:
             clock[0] = t_new
@@ -174,33 +184,30 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
                 y[i] = y_new[i]
             return LINE_FAILED
         counters[0] += 1
+        for i in range(n):
+            k[s, i] = f_new[i]
+        # contact, slack and break events: the step ends at the first one (dynamics.event_location)
+        t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
+                              cache, line_warm, line_error, counters)
         if m.has_convolution:
             append_history_kernel(m.conv_time_step, history, count, t, y[vel], f[vel], t_new,
                                   y_new[vel], f_new[vel])
         for i in range(n):
-            k[s, i] = f_new[i]
+            end_delta[i] = y_new[i] - raw_end[i]
         # dense output at the output times in (t, t_new]
         while counters[3] < n_out and output_times[counters[3]] <= t_new + 1e-12 * max(1.0, t_new):
             j_out = counters[3]
             theta = (output_times[j_out] - t) / h
             if theta > 1.0:
                 theta = 1.0
-            blend = theta * theta * (3.0 - 2.0 * theta)
-            for i in range(n):
-                acc = 0.0
-                for st in range(s + 1):
-                    w = 0.0
-                    power = theta
-                    for row in range(beta.shape[0]):
-                        w += beta[row, st] * power
-                        power *= theta
-                    acc += w * k[st, i]
-                out_row[i] = y[i] + h * acc + blend * (y_new[i] - raw_end[i])
+            dense_state(y, h, k, beta, theta, end_delta, out_row)
             for i in range(n):
                 y_out[j_out, i] = out_row[i]
             breakdown_kernel(output_times[j_out], out_row, m, history, count, user,
-                             forces_out[j_out], tensions_out[j_out], line_warm, line_error, lines_out[j_out])
+                             forces_out[j_out], tensions_out[j_out], line_warm, line_error, lines_out[j_out],
+                             reactions_out[j_out])
             counters[3] += 1
+        fire_events(m, t_new, y_new, f_new, history, count, user, line_warm, line_error, counters)
         for i in range(n):
             y[i] = y_new[i]
             f[i] = f_new[i]

@@ -1,6 +1,8 @@
 """The linear frequency-domain model of a compiled model, and its solutions.
 
-The same model as the time domain, linearised about the rest position::
+The same model as the time domain, linearised about the rest position, or about the static
+equilibrium (``flotilla.statics``) when the case starts from it (``simulation.start_from:
+equilibrium``, ``Model.equilibrium``)::
 
     [-w^2 (M + A(w)) - i w (B(w) + B_lin) + K] X(w) = F(w, beta)
 
@@ -27,14 +29,14 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..conventions import DOF_NAMES, skew
+from ..conventions import DOF_NAMES, quaternion_from_matrix, quaternion_to_matrix, skew
 from ..dynamics.state import Kinematics
 from ..errors import ModelError
 from ..forces.hydrostatic import hydrostatic_force
 from ..forces.springs import spring_force
 from ..lines.catenary_force import catenary_forces
 from ..constraints.joints import (COMPONENTS, constraint_jacobian, joint_actuator_force,
-                                  reaction_on_second_body, rest_kinematics)
+                                  reaction_on_second_body)
 from ..hydro.interpolate import check_frequency, coefficients_at, excitation_at
 from ..model.model import Model
 
@@ -51,15 +53,23 @@ def _rotation(theta: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
 
 
+def linearisation_point(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """CoG positions (B, 3) [m] and orientations (B, 3, 3) the model is linearised about: its
+    static equilibrium when it starts from it (``model.equilibrium``), else rest."""
+    eq = model.equilibrium
+    if eq is None:
+        return model.rest_position, np.repeat(np.eye(3)[None], model.n_bodies, axis=0)
+    return eq.position, quaternion_to_matrix(eq.quaternion)
+
+
 def position_forces(model: Model, displacement: np.ndarray) -> np.ndarray:
-    """Hydrostatic, spring and catenary-line force (6B,) at a generalised displacement from rest.
+    """Hydrostatic, spring and catenary-line force (6B,) at a generalised displacement from the
+    linearisation point (:func:`linearisation_point`).
 
     displacement : (6B,) CoG translations [m] and rotation vectors [rad], global axes.
     MoorDyn lines are not linearised (the frequency domain omits them: a warning says so).
     """
-    d = np.asarray(displacement, dtype=float).reshape(model.n_bodies, 6)
-    rotation = np.stack([_rotation(d[b, 3:]) for b in range(model.n_bodies)])
-    kinematics = Kinematics(model.rest_position + d[:, :3], rotation, np.zeros((model.n_bodies, 6)))
+    kinematics = _kinematics_at(model, displacement)
     total = hydrostatic_force(model.hydrostatics, kinematics) + spring_force(model.springs, kinematics)
     if model.catenaries.count:
         total = total + catenary_forces(model.catenaries, kinematics)[0]
@@ -67,7 +77,8 @@ def position_forces(model: Model, displacement: np.ndarray) -> np.ndarray:
 
 
 def stiffness_matrix(model: Model) -> np.ndarray:
-    """Linear stiffness ``K = -dF/dx`` (6B, 6B) at rest [N/m, N, N m/rad], central differences."""
+    """Linear stiffness ``K = -dF/dx`` (6B, 6B) at the linearisation point (rest or the static
+    equilibrium) [N/m, N, N m/rad], central differences."""
     n = model.n_dofs
     K = np.zeros((n, n))
     for j in range(n):
@@ -92,10 +103,13 @@ VELOCITY_STEP = 1e-3      # m/s and rad/s, finite-difference step of the joint d
 
 
 def _kinematics_at(model: Model, displacement: np.ndarray, velocity: np.ndarray | None = None) -> Kinematics:
+    """Kinematics at a generalised displacement (6B,) from the linearisation point: translations
+    added to the CoGs, rotation vectors (global axes) applied after the orientations."""
     d = np.asarray(displacement, dtype=float).reshape(model.n_bodies, 6)
-    rotation = np.stack([_rotation(d[b, 3:]) for b in range(model.n_bodies)])
+    position, orientation = linearisation_point(model)
+    rotation = np.stack([_rotation(d[b, 3:]) @ orientation[b] for b in range(model.n_bodies)])
     v = np.zeros((model.n_bodies, 6)) if velocity is None else np.asarray(velocity, dtype=float).reshape(-1, 6)
-    return Kinematics(model.rest_position + d[:, :3], rotation, v)
+    return Kinematics(position + d[:, :3], rotation, v)
 
 
 def _central(function, n: int) -> np.ndarray:
@@ -110,8 +124,8 @@ def _central(function, n: int) -> np.ndarray:
 
 
 def rest_jacobian(model: Model) -> np.ndarray:
-    """Constraint Jacobian J0 (m, 6B) at rest."""
-    return constraint_jacobian(model.joints, rest_kinematics(model.n_bodies, model.rest_position))
+    """Constraint Jacobian J0 (m, 6B) at the linearisation point (rest or the equilibrium)."""
+    return constraint_jacobian(model.joints, _kinematics_at(model, np.zeros(model.n_dofs)))
 
 
 def constraint_basis(model: Model) -> np.ndarray | None:
@@ -192,9 +206,9 @@ class LinearSystem:
             warnings.warn("the frequency-domain model leaves out the MoorDyn lines (they are not linearised); "
                           "replace them by catenary lines or springs for RAOs", UserWarning, stacklevel=2)
         if model.joints.count == 0:
-            return cls(model.rigid_body_mass_matrix(), stiffness_matrix(model), damping_matrix(model))
+            return cls(_mass(model), stiffness_matrix(model), damping_matrix(model))
         K, B = joint_matrices(model)
-        return cls(model.rigid_body_mass_matrix(), stiffness_matrix(model) + K, damping_matrix(model) + B,
+        return cls(_mass(model), stiffness_matrix(model) + K, damping_matrix(model) + B,
                    constraint_basis(model))
 
     def solve(self, Z: np.ndarray, force: np.ndarray) -> np.ndarray:
@@ -203,6 +217,24 @@ class LinearSystem:
         if N is None:
             return np.linalg.solve(Z, force)
         return N @ np.linalg.solve(N.T @ Z @ N, N.T @ force)
+
+
+def _mass(model: Model) -> np.ndarray:
+    """Rigid-body mass matrix at the linearisation point's orientations."""
+    return model.rigid_body_mass_matrix(linearisation_point(model)[1])
+
+
+def mooring_stiffness(model: Model) -> np.ndarray:
+    """Linearised mooring stiffness ``-dF_connections/dx`` (6B, 6B) at the linearisation point:
+    springs, lines, joint springs and every other connection of the time domain (the statics'
+    ``Equilibrium.mooring_stiffness`` when the model starts from its equilibrium)."""
+    if model.equilibrium is not None:
+        return model.equilibrium.mooring_stiffness
+    from ..statics.equilibrium import StaticForces, stiffness_matrices
+    position, orientation = linearisation_point(model)
+    quaternion = np.array([quaternion_from_matrix(S) for S in orientation])
+    return stiffness_matrices(StaticForces(model), position, quaternion).get(
+        "connections", np.zeros((model.n_dofs, model.n_dofs)))
 
 
 def hydro_coefficients(model: Model, omega: float) -> tuple[np.ndarray, np.ndarray]:
@@ -240,7 +272,7 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
     joints = model.joints
     reactions = np.zeros((len(omega), len(directions), joints.count, 6), dtype=complex)
     if joints.count:
-        rest = rest_kinematics(model.n_bodies, model.rest_position)
+        rest = _kinematics_at(model, np.zeros(n))
         J0 = rest_jacobian(model)
         sensitivity = reaction_sensitivity(model, static_multipliers(model))
     for i, w in enumerate(omega):

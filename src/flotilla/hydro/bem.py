@@ -79,8 +79,9 @@ LOG = logging.getLogger(__name__)
 CACHE_FORMAT_VERSION = 2
 """Bump when the content or layout of cached databases changes."""
 
-MIN_KH_FINITE_DEPTH = 0.1
-"""Capytaine 3.0's finite-depth Green function (Prony decomposition) needs k h >= 0.1."""
+MIN_KH_FINITE_DEPTH = 0.15
+"""Capytaine 3.0's finite-depth Green function (Prony decomposition) refuses k h <= 0.1 and,
+checked here, its exponential fit still fails up to k h = 0.136; 0.15 leaves a margin."""
 
 
 def default_cache_dir() -> Path:

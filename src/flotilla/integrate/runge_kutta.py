@@ -31,6 +31,7 @@ import numpy as np
 
 from flotilla.errors import IntegrationError
 from flotilla.integrate.dense_output import evaluate_dense
+from flotilla.integrate.events import locate as locate_event
 from flotilla.integrate.tableaus import METHODS, Tableau
 
 __all__ = ["IntegrationOptions", "IntegrationResult", "integrate", "step", "initial_step"]
@@ -286,6 +287,7 @@ def integrate(
     on_step: Callable[..., np.ndarray | None] | None = None,
     project: Callable[[np.ndarray], np.ndarray] | None = None,
     on_output: Callable[[float, np.ndarray], None] | None = None,
+    events=None,
 ) -> IntegrationResult:
     """Integrate ``dy/dt = rhs(t, y)`` over ``t_span`` from ``y0``; the solution at
     ``output_times``.
@@ -318,6 +320,14 @@ def integrate(
         interpolated (after ``on_step`` of the step that contains it), so that quantities
         depending on the history up to that time can be recorded. Its run time is excluded
         from ``wall_time`` and reported as ``output_wall_time``.
+    events:
+        An event handler (:mod:`flotilla.integrate.events`) or None. After every accepted step
+        (after ``project``, before ``on_step``) its event functions are checked at the step
+        end; at a change of side the step is cut at the earliest root on the continuous
+        extension: the state there (projected), ``f`` evaluated there (again after ``fire`` if
+        that changed the right-hand side; ``on_step`` gets the value before), and the outputs
+        of the step up to the event come from the uncut step's interpolant. The next step
+        starts at the event.
 
     Returns
     -------
@@ -375,6 +385,7 @@ def integrate(
     abs_y = np.abs(y)
     k_end = k[s]
     n_steps = 0
+    n_cut = 0   # steps cut at an event (fixed steps: the grid goes on from the event)
     n_rejected = 0
     previous_rejected = False
     t = t0
@@ -393,8 +404,8 @@ def integrate(
                 h = t_end - t
             t_new = t_end if last else t + h
         else:
-            last = n_steps + 1 >= n_fixed
-            t_new = t_end if last else t0 + (n_steps + 1) * fixed
+            last = n_steps - n_cut + 1 >= n_fixed
+            t_new = t_end if last else t0 + (n_steps - n_cut + 1) * fixed
             h = t_new - t
 
         y_new, err = step(rhs, t, y, f, h, tableau, k)
@@ -461,6 +472,22 @@ def integrate(
                 )
             _check_rhs_value(f_new, n, t_new)
         n_steps += 1
+        k_end[:] = f_new
+        delta = y_new - (y + np.dot(h * tableau.b_float, k[:s])) if modified else None
+        fire = None
+        if events is not None:
+            located = locate_event(events, t, y, f, h, k, beta, delta, y_new)
+            if located is not None:
+                theta, y_event, indices, g_event, rates = located
+                fire = (indices, g_event, rates)
+                if theta < 1.0:
+                    t_new = t + theta * h
+                    y_new = _as_state(project(y_event) if project is not None else y_event, n, "project", t_new)
+                    f_new = _check_rhs_value(rhs(t_new, y_new), n, t_new)
+                    n_rhs += 1
+                    n_cut += 1
+                    last = False
+                    modified = True
         if on_step is not None:
             replaced = on_step(t, y, f, t_new, y_new, f_new)
             if replaced is not None:
@@ -468,14 +495,12 @@ def integrate(
                 f_new = _check_rhs_value(rhs(t_new, y_new), n, t_new)
                 n_rhs += 1
                 modified = True
-        k_end[:] = f_new
 
         # ---- dense output at the output times in (t, t_new]
         if i_out < n_out and out_t[i_out] <= t_new:
             j_out = int(np.searchsorted(out_t, t_new, side="right"))
             theta = (out_t[i_out:j_out] - t) / h
-            delta = None
-            if modified:
+            if fire is None and modified:
                 delta = y_new - (y + np.dot(h * tableau.b_float, k[:s]))
             evaluate_dense(y, h, k, beta, theta, out_y[i_out:j_out], delta)
             if out_t[j_out - 1] == t_new:
@@ -487,6 +512,9 @@ def integrate(
                 output_wall_time += time.perf_counter() - started
             i_out = j_out
 
+        if fire is not None and events.fire(t_new, y_new, *fire):
+            f_new = _check_rhs_value(rhs(t_new, y_new), n, t_new)
+            n_rhs += 1
         t, y, f = t_new, y_new, f_new
         if adaptive:
             h = h_next

@@ -46,6 +46,7 @@ __all__ = [
     "MooringLine",
     "MooringPoint",
     "KNOWN_OPTIONS",
+    "moordyn_input_text",
     "write_moordyn_input",
 ]
 
@@ -355,12 +356,24 @@ def _validate_options(options, water_depth: float) -> dict[str, object]:
 
 def write_moordyn_input(path, *, water_depth: float, line_types, points, lines, options=None,
                         coupled_bodies=1, title: str = "Written by Flotilla") -> Path:
-    """Validate a mooring description and write it as a MoorDyn v2 input file.
+    """Validate a mooring description and write it as a MoorDyn v2 input file ``path`` (parent
+    folders are created; MoorDyn writes its own output files, ``<stem>.out``,
+    ``<stem>_Body<k>.out``, next to it). The other parameters are those of
+    :func:`moordyn_input_text`. Returns the path written."""
+    text = moordyn_input_text(water_depth=water_depth, line_types=line_types, points=points, lines=lines,
+                              options=options, coupled_bodies=coupled_bodies, title=title)
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(text, encoding="ascii")
+    return target
+
+
+def moordyn_input_text(*, water_depth: float, line_types, points, lines, options=None,
+                       coupled_bodies=1, title: str = "Written by Flotilla") -> str:
+    """Validate a mooring description and return it as the text of a MoorDyn v2 input file.
 
     Parameters (see the dataclasses for the fields; mappings with the same keys are accepted):
 
-    path : file to write (parent folders are created). MoorDyn writes its own output files
-        (``<stem>.out``, ``<stem>_Body<k>.out``) next to it.
     water_depth : [m] > 0, the seabed is at ``z = -water_depth``.
     line_types : sequence of :class:`LineType`.
     points : sequence of :class:`MooringPoint`, ids 1..n in order.
@@ -371,7 +384,7 @@ def write_moordyn_input(path, *, water_depth: float, line_types, points, lines, 
     coupled_bodies : number of coupled bodies or a sequence of :class:`CoupledBody` (or names);
         MoorDyn body ``k`` is the ``k``-th entry.
 
-    Raises ValueError naming the offending entry. Returns the path written.
+    Raises ValueError naming the offending entry.
     """
     depth = _number(water_depth, "water_depth [m]", minimum=0.0, strict=True)
     types = _validate_line_types(line_types)
@@ -420,8 +433,4 @@ def write_moordyn_input(path, *, water_depth: float, line_types, points, lines, 
             str(value) if isinstance(value, int) else _fmt(float(value)))
         out.append(f"{text}  {name}")
     out.append(f"{_RULE} END {_RULE}")
-
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text("\n".join(out) + "\n", encoding="ascii")
-    return target
+    return "\n".join(out) + "\n"

@@ -30,7 +30,9 @@ from ..radiation import retardation
 from ..waves.spectra import spectrum_function
 from ..waves.wave_field import WaveComponents, irregular_wave, regular_wave, significant_band, still_water
 from ..constraints.joints import JointModel
-from .model import Model, MoorDynCoupling, RadiationKernel, SimulationSettings
+from .model import Model, RadiationKernel, SimulationSettings
+from .moordyn_case import compile_moordyn
+from .contact_case import compile_fenders, compile_hawsers
 
 log = logging.getLogger(__name__)
 
@@ -374,22 +376,6 @@ def _catenaries(case: Case, names: list[str]) -> CatenaryLineModel:
         raise CaseFileError("connections", f"catenary line: {exc}", show_value=False) from None
 
 
-def _moordyn(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling | None:
-    settings = loaded.case.moordyn
-    if settings is None:
-        return None
-    path = loaded.resolve(settings.input_file)
-    if not path.is_file():
-        raise CaseFileError("moordyn.input_file", f"MoorDyn input file {str(path)!r} does not exist",
-                            show_value=False)
-    bodies = settings.bodies if settings.bodies is not None else [b.name for b in loaded.case.bodies if not b.dry]
-    for k, name in enumerate(bodies):
-        if name not in names:
-            raise CaseFileError(f"moordyn.bodies[{k}]", f"unknown body {name!r}; bodies are {names}",
-                                show_value=False)
-    return MoorDynCoupling(str(path), tuple(names.index(n) for n in bodies), float(settings.coupling_interval))
-
-
 def _springs(case: Case, names: list[str]) -> SpringModel:
     entries = [(i, c) for i, c in enumerate(case.connections) if isinstance(c, SpringConnection)]
     cog = {b.name: np.array(b.center_of_gravity, dtype=float) for b in case.bodies}
@@ -597,7 +583,8 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     excitation = _excitation(case, db, waves, dof_map, n)
     springs = _springs(case, names)
     catenaries = _catenaries(case, names)
-    moordyn = _moordyn(loaded, names)
+    moordyn = compile_moordyn(loaded, names)
+    hawsers, fenders = compile_hawsers(case, names), compile_fenders(case, names)
     joints = _joints(case, names)
     hydrostatics = _hydrostatics(case, db, wet_index)
     method = case.simulation.radiation
@@ -619,7 +606,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     settings = SimulationSettings(sim.duration, sim.output_interval, sim.ramp_duration, sim.integrator,
                                   sim.rtol, sim.atol, sim.time_step, sim.max_step)
     # the database as seen by the model's DOFs (frequency domain): embed wet bodies, zero dry ones
-    return Model(
+    model = Model(
         name=case.name, body_names=tuple(names),
         mass=np.array([b.mass for b in case.bodies], dtype=float),
         inertia=np.stack([_inertia(b) for b in case.bodies]),
@@ -629,6 +616,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
         water_depth=case.environment.depth,
         hydrostatics=hydrostatics, radiation=radiation, excitation=excitation, waves=waves,
         damping=DampingModel(linear, quadratic), springs=springs, catenaries=catenaries, moordyn=moordyn,
+        hawsers=hawsers, fenders=fenders,
         settings=settings,
         hydro_database=_embed_database(db, n_bodies, wet) if db is not None else None,
         case_text=loaded.text,
@@ -636,6 +624,20 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
                            np.stack([_inertia(b) for b in case.bodies]), radiation.added_mass_infinite,
                            hydrostatics),
     )
+    if sim.start_from == "equilibrium":
+        model = _at_equilibrium(model, displacement)
+    return model
+
+
+def _at_equilibrium(model: Model, displacement: np.ndarray) -> Model:
+    """``simulation.start_from: equilibrium``: the initial position is the static equilibrium
+    (``flotilla.statics``) plus the bodies' ``initial_conditions.displacement`` [m, deg]."""
+    from ..statics.equilibrium import start_from_equilibrium
+    offset = np.concatenate([displacement[:, :3], np.radians(displacement[:, 3:])], axis=1)
+    try:
+        return start_from_equilibrium(model, offset)
+    except FlotillaError as exc:
+        raise CaseFileError("simulation.start_from", f"equilibrium: {exc}", show_value=False) from None
 
 
 def _embed_database(db: HydroDatabase, n_bodies: int, wet: list[int]) -> HydroDatabase:

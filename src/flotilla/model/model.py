@@ -15,6 +15,8 @@ import numpy as np
 
 from ..forces.damping import DampingModel
 from ..forces.excitation import ExcitationModel
+from ..forces.fenders import FenderModel
+from ..forces.hawsers import HawserModel
 from ..forces.hydrostatic import HydrostaticModel
 from ..constraints.joints import JointModel
 from ..forces.springs import SpringModel
@@ -110,6 +112,16 @@ class Model:
     joints: JointModel = field(default_factory=JointModel)
     """Joints (``flotilla.constraints``); empty when the case has none."""
 
+    equilibrium: object | None = None
+    """The static equilibrium (``flotilla.statics.Equilibrium``) when the case starts from it
+    (``simulation.start_from: equilibrium``); the frequency domain then linearises about it."""
+
+    hawsers: HawserModel = field(default_factory=lambda: _no_connections()[0])
+    """Hawsers and mooring lines with a force-elongation curve (``forces.hawsers``)."""
+
+    fenders: FenderModel = field(default_factory=lambda: _no_connections()[1])
+    """Fenders (``forces.fenders``)."""
+
     @property
     def n_bodies(self) -> int:
         return len(self.body_names)
@@ -138,11 +150,21 @@ class Model:
         return replace(self, user_force=function)
 
 
+def _no_connections() -> tuple[HawserModel, FenderModel]:
+    from .contact_case import compile_empty
+    return compile_empty()
+
+
 @dataclass(frozen=True)
 class MoorDynCoupling:
-    """MoorDyn coupling of a model: input file, model indices of the coupled bodies (in
-    MoorDyn's body order), coupling interval [s]."""
+    """MoorDyn coupling of a model: the text of the MoorDyn v2 input and the file name it is
+    written to when a run starts (in a temporary folder), model indices of the coupled bodies
+    (in MoorDyn's body order), coupling interval [s], and the line names (None: MoorDyn's
+    numbering, ``moordyn_line1``, ...), settling time [s] before t = 0 with the bodies held."""
 
-    input_file: str
+    input_text: str
+    file_name: str
     body_indices: tuple[int, ...]
     coupling_interval: float
+    line_names: tuple[str, ...] | None = None
+    settle_time: float = 0.0

@@ -9,7 +9,12 @@ Names (fixed; other tools read them):
 - ``velocity(time, body, dof)``: CoG velocity [m/s] and angular velocity [rad/s], global axes;
 - ``wave_elevation(time)`` [m]: incident wave elevation at the global origin (ramp applied);
 - ``connection_force(time, connection)`` [N]: spring tension (positive when stretched);
-- ``line_tension(time, line, end)`` [N]: catenary line tension at the fairlead and the anchor;
+- ``line_tension(time, line, end)`` [N]: mooring line tension at the fairlead and the anchor
+  (catenary lines, MoorDyn lines, then the hawsers, equal at both ends);
+- ``fender_force(time, fender)`` [N], ``fender_deflection(time, fender)`` [m]: normal reaction
+  and compression of each fender;
+- ``event_time``, ``event_kind``, ``event_object``, ``event_value`` (event): the located events
+  (contact, separation, taut, slack, break; see ``dynamics.contacts``);
 - ``force(time, body, dof, source)`` [N, N m]: generalised force about the CoG, global axes
   (the joints' constraint forces are not a source: see ``joint_force``);
 - ``joint_force(time, joint, component)`` [N, N m]: constraint reaction of each joint on its
@@ -55,7 +60,9 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                   attributes: dict, joint_names: tuple[str, ...] = (), joint_types: tuple[str, ...] = (),
                   joint_motion_units: tuple[str, ...] = (), joint_force: np.ndarray | None = None,
                   joint_motion: np.ndarray | None = None, line_names: tuple[str, ...] = (),
-                  line_tension: np.ndarray | None = None) -> xr.Dataset:
+                  line_tension: np.ndarray | None = None, fender_names: tuple[str, ...] = (),
+                  fender_force: np.ndarray | None = None, fender_deflection: np.ndarray | None = None,
+                  events: dict | None = None) -> xr.Dataset:
     """Assemble the results dataset; arrays as documented in the module docstring."""
     n_joints = len(joint_names)
     if line_tension is None:
@@ -64,6 +71,12 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
         joint_force = np.zeros((len(time), n_joints, 6))
     if joint_motion is None:
         joint_motion = np.zeros((len(time), n_joints))
+    n_fenders = len(fender_names)
+    fender_force = np.zeros((len(time), n_fenders)) if fender_force is None else fender_force
+    fender_deflection = np.zeros((len(time), n_fenders)) if fender_deflection is None else fender_deflection
+    if events is None:
+        events = dict(event_time=np.zeros(0), event_kind=np.zeros(0, dtype=str),
+                      event_object=np.zeros(0, dtype=str), event_value=np.zeros(0))
     ds = xr.Dataset(
         data_vars={
             "motion": (("time", "body", "dof"), motion, {
@@ -85,6 +98,20 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                 "units": "fx, fy, fz: N; mx, my, mz: N m"}),
             "line_tension": (("time", "line", "end"), np.reshape(line_tension, (len(time), len(line_names), 2)), {
                 "long_name": "mooring line tension at the fairlead and at the anchor", "units": "N"}),
+            "fender_force": (("time", "fender"), np.reshape(fender_force, (len(time), n_fenders)), {
+                "long_name": "fender normal reaction (compression only)", "units": "N"}),
+            "fender_deflection": (("time", "fender"), np.reshape(fender_deflection, (len(time), n_fenders)), {
+                "long_name": "fender deflection (compression from its uncompressed height)", "units": "m"}),
+            "event_time": (("event",), np.asarray(events["event_time"], dtype=float), {
+                "long_name": "time of the event (contact, separation, taut, slack, break)", "units": "s"}),
+            "event_kind": (("event",), np.asarray(events["event_kind"], dtype=str), {
+                "long_name": "kind of event: contact, separation (fenders), taut, slack, break (hawsers)"}),
+            "event_object": (("event",), np.asarray(events["event_object"], dtype=str), {
+                "long_name": "name of the fender or hawser"}),
+            "event_value": (("event",), np.asarray(events["event_value"], dtype=float), {
+                "long_name": "rate of the event function (contact, separation: rate of the gap; taut, slack: "
+                             "elongation rate) or the tension at a break",
+                "units": "m/s (contact, separation, taut, slack); N (break)"}),
             "joint_motion": (("time", "joint"), np.reshape(joint_motion, (len(time), n_joints)), {
                 "long_name": "free coordinate of the joint (hinge angle, prismatic displacement) from rest",
                 "units": "per joint: see the coordinate joint_motion_units (rad or m; 1 = no free coordinate)"}),
@@ -98,6 +125,7 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
             "joint": ("joint", np.array(list(joint_names), dtype=str)),
             "line": ("line", np.array(list(line_names), dtype=str)),
             "end": ("end", ["fairlead", "anchor"]),
+            "fender": ("fender", np.array(list(fender_names), dtype=str)),
             "component": ("component", ["fx", "fy", "fz", "mx", "my", "mz"]),
             "joint_type": ("joint", np.array(list(joint_types), dtype=str)),
             "joint_motion_units": ("joint", np.array(list(joint_motion_units), dtype=str)),
