@@ -85,6 +85,19 @@ def _summary(ds, model) -> str:
             f = ds.line_tension.sel(line=name)
             lines.append(f"{str(name):<12}{float(f.sel(end='fairlead').mean()):14.5g}"
                          f"{float(f.sel(end='fairlead').max()):14.5g}{float(f.sel(end='anchor').max()):14.5g}  N")
+    if ds.sizes.get("fender", 0):
+        lines.append("")
+        lines.append(f"{'fender':<12}{'max force':>14}{'max deflection':>16}  unit")
+        for name in ds.fender.values:
+            lines.append(f"{str(name):<12}{float(ds.fender_force.sel(fender=name).max()):14.5g}"
+                         f"{float(ds.fender_deflection.sel(fender=name).max()):16.4g}  N, m")
+    if ds.sizes.get("event", 0):
+        kinds, counts = np.unique(ds.event_kind.values, return_counts=True)
+        lines.append("")
+        lines.append("events: " + ", ".join(f"{n} {k}" for k, n in zip(kinds, counts)))
+        for k in np.flatnonzero(ds.event_kind.values == "break"):
+            lines.append(f"  {str(ds.event_object.values[k])} broke at t = {float(ds.event_time[k]):.6g} s "
+                         f"({float(ds.event_value[k]):.5g} N)")
     return "\n".join(lines)
 
 

@@ -184,7 +184,7 @@ def results_dataset(model: Model, options: IntegrationOptions, y_out: np.ndarray
     """The results dataset of a run from its output states (n_out, n_y) and force records.
 
     ``joint_forces`` (n_out, n_joints, 6): the joints' reactions (zeros if None); the joints'
-    free coordinates are computed here from the states, and the largest constraint violation
+    free coordinates and their rates are computed here from the states, and the largest constraint violation
     at the outputs is recorded in the attributes ``joint_violation_max_m`` / ``_rad``.
     ``event_log``: the run's events, rows (time, kind, object, value) (``dynamics.contacts``);
     the hawsers' tensions (after the other lines in ``line_tension``, equal at both ends), the
@@ -203,11 +203,12 @@ def results_dataset(model: Model, options: IntegrationOptions, y_out: np.ndarray
     if joint_forces is None:
         joint_forces = np.zeros((n_out, joints.count, 6))
     joint_coordinate = np.zeros((n_out, joints.count))
+    joint_rate = np.zeros((n_out, joints.count))
     if joints.count:
         violation = np.zeros(2)
         for k in range(n_out):
             kinematics = layout.kinematics(y_out[k])
-            joint_coordinate[k] = joint_motion(joints, kinematics)[0]
+            joint_coordinate[k], joint_rate[k] = joint_motion(joints, kinematics)
             np.maximum(violation, violation_norms(joints, kinematics), out=violation)
         attributes = {**attributes, "joint_violation_max_m": float(violation[0]),
                       "joint_violation_max_rad": float(violation[1])}
@@ -237,7 +238,7 @@ def results_dataset(model: Model, options: IntegrationOptions, y_out: np.ndarray
                          connection_force=tensions, force=forces, sources=FORCE_SOURCES,
                          attributes=attributes, joint_names=joints.names, joint_types=joints.type_names,
                          joint_motion_units=joints.motion_units, joint_force=joint_forces,
-                         joint_motion=joint_coordinate,
+                         joint_motion=joint_coordinate, joint_velocity=joint_rate,
                          line_names=tuple(line_names) + model.hawsers.names, line_tension=line_tensions,
                          fender_names=model.fenders.names, fender_force=contacts["fender_force"],
                          fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log))

@@ -13,6 +13,7 @@ import xarray as xr
 from .dynamics.compiled import (NO_CACHE, N_SOURCES, breakdown_kernel, history_capacity, pack_model, project_model,
                                 rhs_kernel)
 from .dynamics import stepping
+from .dynamics.contacts import start_events
 from .dynamics.equations import warn_initial_violation
 from .dynamics.state import StateLayout
 from .errors import SimulationError
@@ -45,6 +46,7 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
         joint_violation[:] = 0.0
     history[0] = y[layout.velocity]
     count[0] = 1
+    start_events(arrays.contacts, model, layout.kinematics(y))
     user = np.zeros((model.n_bodies, 6))
     f = np.empty_like(y)
     no_cache = np.zeros((4, model.n_dofs))

@@ -82,6 +82,19 @@ def single_direction_database(tmp_path_factory) -> Path:
 
 
 # -- case-file errors, each naming field, value and expectation ---------------------------------
+HAWSER = "  - {{type: hawser, name: h1, body: cuboid, point: [22.5, 0, 1.4], anchor: [60, 0, 1.4], " \
+         "tension_curve: {curve}{extra}}}\n"
+FENDER = "  - {{type: fender, name: f1, body: cuboid, point: [22.5, 0, 0], plane_point: [25, 0, 0], " \
+         "plane_normal: [-1, 0, 0], height: 2.0, force_curve: {curve}{extra}}}\n"
+
+
+def with_connection(line: str) -> str:
+    """The quick case with ``line`` as its first connection."""
+    text = quick_case_text()
+    at = text.index("\n", text.index("\nconnections:") + 1) + 1
+    return text[:at] + line + text[at:]
+
+
 CASE_ERRORS = {
     "missing mass": (lambda: re.sub(r"(?m)^    mass: .*\n", "", quick_case_text()),
                      ["bodies[0].mass", "required key is missing"]),
@@ -115,6 +128,29 @@ CASE_ERRORS = {
                           ["waves.type", "'regulr'", "'regular'"]),
     "water depth differs from the database": (lambda: edited("water_depth: 175.0", "water_depth: 100.0"),
                                               ["environment.water_depth", "100", "175"]),
+    "hawser table not monotonic": (lambda: with_connection(HAWSER.format(curve="{elongation: [0, 1, 2], "
+                                                                         "tension: [0, 5.0e5, 3.0e5]}", extra="")),
+                                   ["connections[0].tension_curve", "tension[2] = 300000", "tension[1] = 500000",
+                                    "must not decrease"]),
+    "hawser elongation not increasing": (lambda: with_connection(HAWSER.format(
+        curve="{strain_percent: [0, 4, 2], tension: [0, 1.0e5, 2.0e5]}", extra="")),
+        ["connections[0].tension_curve", "strain_percent[2] = 2", "strictly increasing"]),
+    "fender with a negative stiffness": (lambda: with_connection(FENDER.format(
+        curve="{polynomial: [-1.0e6], of: deflection}", extra="")),
+        ["connections[0].force_curve", "c_1 = -1e+06", "negative", "non-decreasing"]),
+    "fender plane on an unknown body": (lambda: with_connection(FENDER.format(
+        curve="{deflection: [0, 1], force: [0, 1.0e6]}", extra=", plane_body: quay")),
+        ["connections[0].plane_body", "'quay'", "'cuboid'"]),
+    "hawser to an unknown body": (lambda: with_connection(HAWSER.format(
+        curve="{elongation: [0, 1], tension: [0, 1.0e6]}", extra="").replace("anchor: [60, 0, 1.4]",
+                                                                              "to_body: tug, to_point: [60, 0, 1.4]")),
+        ["connections[0].to_body", "'tug'", "'cuboid'"]),
+    "hawser pretension above its breaking load": (lambda: with_connection(HAWSER.format(
+        curve="{elongation: [0, 1], tension: [0, 1.0e6]}", extra=", pretension: 2.0e5, breaking_load: 1.0e5")),
+        ["connections[0].pretension", "200000 N", "breaking load 100000 N"]),
+    "hawser with a negative damping": (lambda: with_connection(HAWSER.format(
+        curve="{elongation: [0, 1], tension: [0, 1.0e6]}", extra=", damping: -5.0")),
+        ["connections[0].damping", "-5.0", "greater than or equal to 0"]),
 }
 
 

@@ -98,9 +98,12 @@ def test_run_writes_the_documented_results_file(run_output, case_file):
     results, _, _ = run_output
     with xr.open_dataset(results) as ds:
         assert set(ds.data_vars) == {"motion", "velocity", "wave_elevation", "connection_force", "force",
-                                     "joint_force", "joint_motion", "line_tension"}
-        assert {"time", "body", "dof", "connection", "source", "joint", "component", "line", "end"} <= set(ds.coords)
+                                     "joint_force", "joint_motion", "joint_velocity", "line_tension", "fender_force",
+                                     "fender_deflection", "event_time", "event_value"}
+        assert {"time", "body", "dof", "connection", "source", "joint", "component", "line", "end", "fender",
+                "event_kind", "event_object"} <= set(ds.coords)
         assert ds.sizes["joint"] == 0 and ds.sizes["line"] == 0      # none in this case
+        assert ds.sizes["fender"] == 0 and ds.sizes["event"] == 0
         assert list(ds.dof.values) == DOFS
         assert list(ds.body.values) == ["cuboid"]
         assert list(ds.connection.values) == ["spring1", "spring2", "spring3", "spring4"]

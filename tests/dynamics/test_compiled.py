@@ -12,7 +12,7 @@ from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, pack_model, r
 from flotilla.dynamics.equations import EquationsOfMotion
 from flotilla.radiation.convolution import ConvolutionMemory
 
-from support.cases import build_model
+from support.cases import build_model, random_state
 
 DOUBLE = "data/cuboid_double.nc"
 
@@ -37,15 +37,6 @@ def _two_body_case(waves):
         "waves": waves,
         "simulation": {"duration": 30.0, "output_interval": 0.5},
     }
-
-
-def _random_state(model, rng):
-    b = model.n_bodies
-    position = model.rest_position + rng.normal(scale=[1.0, 1.0, 0.3], size=(b, 3))
-    q = np.array([1.0, 0, 0, 0]) + rng.normal(scale=0.05, size=(b, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    velocity = rng.normal(scale=[0.5, 0.5, 0.5, 0.02, 0.02, 0.02], size=(b, 6))
-    return np.concatenate([position.ravel(), q.ravel(), velocity.ravel()])
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +65,7 @@ def test_rhs_matches_reference(model):
     assert history.shape[0] == equations.memory.capacity
     user = np.zeros((model.n_bodies, 6))
     for trial in range(20):
-        y = _random_state(model, rng)
+        y = random_state(model, rng)
         t = t_last + rng.uniform(0.0, 0.15)
         reference = equations(t, y)
         compiled = np.empty_like(y)
@@ -86,7 +77,7 @@ def test_rhs_matches_reference(model):
         forces = np.empty_like(forces_ref)
         tensions = np.empty_like(tensions_ref)
         breakdown_kernel(t, y, arrays, history, count, user, forces, tensions, np.zeros((0, 2)),
-                         np.array([-1, 0]), np.zeros((0, 2)))
+                         np.array([-1, 0]), np.zeros((0, 2)), np.zeros((0, 6)))
         for s in range(forces.shape[-1]):
             np.testing.assert_allclose(forces[..., s], forces_ref[..., s], rtol=0,
                                        atol=1e-12 * np.abs(forces_ref).max())

@@ -87,3 +87,26 @@ def test_rhs_and_events_match_reference(model, broken):
     active = event_active(model, equations.broken)
     assert [event_is_active(arrays.contacts, i) for i in range(active.size)] == active.tolist()
     assert in_contact > 10 and taut > 10          # the random states exercise contact and tension
+
+
+def test_output_tensions_forces_and_deflections_match_reference(model):
+    """``contact_outputs`` (compiled, all outputs at once; a line broken from its break event on)
+    against the numpy hawser tensions and fender forces, state by state."""
+    from flotilla.dynamics.contacts import BREAK, contact_outputs
+    from flotilla.forces.fenders import fender_forces
+    from flotilla.forces.hawsers import hawser_tensions
+    rng = np.random.default_rng(5)
+    layout = EquationsOfMotion(model).layout
+    times = np.arange(30) * 0.5
+    states = np.array([_random_state(model, rng) for _ in times])
+    log = [(7.0, BREAK, 1, 3.0e6)]
+    out = contact_outputs(model, layout, states, times, log)
+    for k, t in enumerate(times):
+        kinematics = layout.kinematics(states[k])
+        broken = np.array([False, t >= 7.0, False])
+        np.testing.assert_allclose(out["hawser_tension"][k], hawser_tensions(model.hawsers, kinematics, broken),
+                                   rtol=1e-12, atol=1e-6)
+        _, force, deflection = fender_forces(model.fenders, kinematics)
+        np.testing.assert_allclose(out["fender_force"][k], force, rtol=1e-12, atol=1e-6)
+        np.testing.assert_allclose(out["fender_deflection"][k], deflection, rtol=1e-12, atol=1e-15)
+    assert np.all(out["hawser_tension"][times >= 7.0, 1] == 0.0) and np.any(out["hawser_tension"][:, 1] > 0)

@@ -15,7 +15,7 @@ from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, pack_model, r
 from flotilla.dynamics.equations import EquationsOfMotion
 from flotilla.examples import example_path
 
-from support.cases import build_model
+from support.cases import build_model, random_state
 
 DOUBLE = yaml.safe_load(example_path("double_hinged").read_text())
 POINT = [26.28, 0.0, 6.02]
@@ -26,7 +26,7 @@ def _model(joints, waves=None, **simulation):
     data["joints"] = joints
     data["hydrodynamics"]["radiation_cutoff_time"] = 20.0
     data["waves"] = waves or {"type": "none"}
-    data["simulation"].update(duration=30.0, output_interval=0.5, **simulation)
+    data["simulation"].update({"duration": 30.0, "output_interval": 0.5, "radiation": "convolution", **simulation})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return build_model(data)
@@ -48,15 +48,6 @@ JOINTS = {
 }
 
 
-def _random_state(model, rng):
-    b = model.n_bodies
-    position = model.rest_position + rng.normal(scale=[0.5, 0.5, 0.3], size=(b, 3))
-    q = np.array([1.0, 0, 0, 0]) + rng.normal(scale=0.05, size=(b, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    velocity = rng.normal(scale=[0.5, 0.5, 0.5, 0.02, 0.02, 0.02], size=(b, 6))
-    return np.concatenate([position.ravel(), q.ravel(), velocity.ravel(), rng.normal(size=model.radiation.n_states)])
-
-
 @pytest.mark.parametrize("name", list(JOINTS))
 def test_rhs_and_breakdown_match_reference(name):
     model = _model(JOINTS[name])
@@ -68,7 +59,7 @@ def test_rhs_and_breakdown_match_reference(name):
     user = np.zeros((model.n_bodies, 6))
     connections = 0.0
     for _ in range(5):
-        y = _random_state(model, rng)
+        y = random_state(model, rng)
         reference = equations(0.0, y)
         compiled = np.empty_like(y)
         rhs_kernel(0.0, y, arrays, history, count, user, compiled, NO_CACHE, np.zeros((4, model.n_dofs)),
@@ -85,3 +76,31 @@ def test_rhs_and_breakdown_match_reference(name):
         np.testing.assert_allclose(reactions, reactions_ref, rtol=0, atol=1e-12 * np.abs(reactions_ref).max())
         connections = max(connections, np.abs(forces_ref[..., 3]).max())
     assert np.abs(reactions_ref).max() > 1e5 and connections > 0.0
+
+
+def test_double_hinged_run_matches_reference_engine():
+    """The double hinged example (TC10, regular waves, rkv65 with rtol 1e-6, atol 1e-8) for 50 s
+    with convolution radiation (kernels cut at 20 s) in both engines: the motions, the hinge
+    reactions and the hinge angle agree within 1e-4 of their largest values (measured 2e-5: the
+    compiled engine interpolates the excitation on a grid and caches the convolution's history
+    once per step, so the two engines take slightly different steps within the integrator's
+    tolerance). Both keep the joint to 1e-12 after each step; at the outputs (dense output
+    between projected steps) within 1e-7 m."""
+    from flotilla.simulate import simulate
+    model = _model(DOUBLE["joints"], DOUBLE["waves"], duration=50.0)
+    fast = simulate(model)
+    ref = simulate(model, engine="reference")
+    assert fast.attrs["engine"] == "compiled" and ref.attrs["engine"] == "reference"
+    motion = ref.motion.values - ref.motion.values[0]
+    np.testing.assert_allclose(fast.motion.values, ref.motion.values, rtol=0, atol=1e-4 * np.abs(motion).max())
+    np.testing.assert_allclose(fast.joint_force.values, ref.joint_force.values, rtol=0,
+                               atol=1e-4 * np.abs(ref.joint_force.values).max())
+    np.testing.assert_allclose(fast.joint_motion.values, ref.joint_motion.values, rtol=0,
+                               atol=1e-4 * np.abs(ref.joint_motion.values).max())
+    for ds in (fast, ref):
+        assert ds.attrs["joint_violation_max_m"] < 1e-7 and ds.attrs["joint_violation_max_rad"] < 1e-9
+        assert 0.0 < ds.attrs["joint_step_violation_max_m"] < 1e-6
+    print(f"\nwall time of the stepping loop: compiled {fast.attrs['integration_wall_time_s']:.2f} s, "
+          f"reference {ref.attrs['integration_wall_time_s']:.2f} s; steps {fast.attrs['integrator_steps']}, "
+          f"{ref.attrs['integrator_steps']}; largest motion difference "
+          f"{np.abs(fast.motion.values - ref.motion.values).max():.2e} m")

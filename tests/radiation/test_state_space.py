@@ -329,3 +329,36 @@ def test_f_iea_semi_agrees_with_the_external_fit():
         B_db = db.radiation_damping[:, k, k]
         assert (np.abs(ours[:, k, k].real - B_db).max()
                 <= np.abs(theirs[:, k, k].real - B_db).max())
+
+
+# -- vector fitting (poles of the higher orders) ---------------------------------------------
+
+def test_vector_fitting_recovers_known_poles():
+    """Relaxed vector fitting of an exact rational K_hat with three pairs and one real pole,
+    from data on s = -i w only, starting from generic poles: the poles are recovered."""
+    from flotilla.radiation.state_space import _vector_fit_poles
+    poles = np.array([-0.02 + 0.9j, -0.1 + 0.5j, -0.3 + 1.7j])
+    residues = np.array([0.3 - 0.1j, 1.0 + 0.2j, -0.4 + 0.3j])
+    w = np.linspace(0.01, 6.0, 800)
+    s = -1j * w
+    h = sum(r / (s - p) + np.conj(r) / (s - np.conj(p)) for r, p in zip(residues, poles))
+    h = h + 0.5 / (s + 0.2)
+    pr, pc = _vector_fit_poles(s, h, n_pairs=3, n_real=1, bandwidth=2.0, min_decay=1e-4)
+    found = np.sort_complex(pc)
+    np.testing.assert_allclose(found, np.sort_complex(poles), rtol=1e-6)
+    np.testing.assert_allclose(pr, [-0.2], rtol=1e-6)
+
+
+def test_vector_fitting_takes_over_where_era_orders_are_too_low():
+    """A kernel of four lightly damped modes (8 states) with ERA limited to 4 states: the
+    vector-fitting orders meet the target; without them the entry is a fallback."""
+    t = np.arange(0.0, 150.0 + DT / 2, DT)
+    k = sum(a * np.exp(-d * t) * np.cos(w * t) for a, d, w in
+            [(1.0, 0.08, 0.6), (0.6, 0.05, 0.9), (0.5, 0.2, 1.4), (0.3, 0.1, 2.1)])
+    K = k[:, None, None] * np.array([[1.0]])
+    w = np.linspace(0.05, 3.0, 60)
+    ss = fit_radiation(t, K, w, max_order=4, vector_fit_order=24)
+    assert not ss.fallback.any() and 4 < ss.orders[0, 0] <= 24
+    assert max(ss.errors[0, 0], ss.damping_errors[0, 0], ss.added_mass_errors[0, 0]) <= TOLERANCE
+    era_only = fit_radiation(t, K, w, max_order=4, vector_fit_order=0)
+    assert era_only.fallback[0, 0]

@@ -8,6 +8,7 @@ import contextlib
 import copy
 import io
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -68,10 +69,11 @@ def assert_same(a, b) -> None:
     assert np.abs(a.euler - b.euler).max() <= 1e-6
 
 
-def spring_stiffness(model, eq) -> np.ndarray:
+def spring_stiffness(model, eq, geometric: bool = True) -> np.ndarray:
     """Seed 001 eq. 16-19 linearised at the equilibrium (one body, springs to anchors): the end
     stiffness ``k e e^T + T / L (I - e e^T)`` moved to the CoG through the lever arm r, plus the
-    geometric term of the end force F turning with the body: ``-[F]x [r]x``."""
+    geometric term of the end force F turning with the body: ``-[F]x [r]x`` (``geometric=False``:
+    ``k e e^T`` alone, the terms of the tension left out)."""
     springs = model.springs
     S = eq.kinematics().rotation[0]
     K = np.zeros((6, 6))
@@ -81,6 +83,7 @@ def spring_stiffness(model, eq) -> np.ndarray:
         length = np.linalg.norm(d)
         e = d / length
         tension = springs.stiffness[i] * (length - springs.relaxation_length[i])
+        tension = tension if geometric else 0.0
         Kp = springs.stiffness[i] * np.outer(e, e) + tension / length * (np.eye(3) - np.outer(e, e))
         R, F = skew(r), -tension * e
         K[:3, :3] += Kp
@@ -130,8 +133,9 @@ def test_spring_stiffness_matches_seed_001_and_central_difference():
     analytic = spring_stiffness(model, eq)
     scale = np.abs(analytic).max()
     assert np.abs(eq.mooring_stiffness - analytic).max() <= 1e-7 * scale
-    # geometric stiffness of the pretension is there: sway stiffness of the x-springs is T / L
-    assert eq.mooring_stiffness[1, 1] > 1e5
+    # the pretension's geometric stiffness matters: without it surge and sway are 12-15 % lower
+    plain = spring_stiffness(model, eq, geometric=False)
+    assert np.abs(np.diag(eq.mooring_stiffness - plain)[:2] / np.diag(plain)[:2]).min() > 0.05
     numeric = central_difference(model, eq)
     assert np.abs(eq.stiffness - numeric).max() <= 1e-6 * np.abs(numeric).max()
     assert np.allclose(eq.stiffness, eq.hydrostatic_stiffness + eq.mooring_stiffness, rtol=0, atol=1e-9 * scale)
@@ -159,7 +163,6 @@ def test_catenary_balanced_two_starts_and_frequency_domain():
     numeric = central_difference(model, eq)
     assert np.abs(eq.stiffness - numeric).max() <= 1e-5 * np.abs(numeric).max()
     # the frequency domain linearised about this equilibrium has the same stiffness
-    from dataclasses import replace
     system = LinearSystem.of(replace(model, equilibrium=eq))
     assert np.abs(system.stiffness - eq.stiffness).max() <= 1e-6 * np.abs(eq.stiffness).max()
 
@@ -207,6 +210,21 @@ def test_fixed_body_stays_put():
     eq = find_equilibrium(model, np.array([[2.0, 1.0, 0.5, 0.0, 0.0, 0.1]]))
     assert np.abs(eq.displacement).max() < 1e-12
     assert_balanced(eq)                      # the weld's reaction takes the static force
+
+
+@pytest.mark.skipif(not (EXAMPLES_DIRECTORY / "barge_quay.yaml").exists(), reason="no barge_quay example")
+def test_hawsers_and_fenders_barge_at_quay():
+    """Nonlinear pretensioned hawsers pull the barge onto its fenders (about 18 cm towards the
+    quay); two starts, one off the fenders, agree."""
+    model = model_of(example("barge_quay"))
+    eq = find_equilibrium(model)
+    assert_balanced(eq)
+    assert 0.05 < eq.displacement[0, 1] < 0.5
+    other = find_equilibrium(model, np.array([[2.0, -1.0, 0.3, 0.0, 0.0, 0.02]]))
+    assert_balanced(other)
+    assert_same(eq, other)
+    system = LinearSystem.of(replace(model, equilibrium=eq))      # frequency domain there
+    assert np.abs(system.stiffness - eq.stiffness).max() <= 1e-6 * np.abs(eq.stiffness).max()
 
 
 # -- neutral, undetermined, unstable, not converged ----------------------------------------------
@@ -272,6 +290,25 @@ def test_start_from_equilibrium_stays_at_rest():
     system = LinearSystem.of(model)
     assert np.abs(system.stiffness - model.equilibrium.stiffness).max() <= 1e-6 * np.abs(system.stiffness).max()
     assert mooring_stiffness(model) is model.equilibrium.mooring_stiffness
+
+
+def test_hinged_raos_about_the_equilibrium():
+    """The frequency domain of double_hinged linearised about its equilibrium (5.3 m from rest):
+    the RAOs stay within the motions the hinge allows there, and the static multipliers are the
+    equilibrium's."""
+    from flotilla.frequency import response_amplitude_operators
+    from flotilla.frequency.linear import rest_jacobian, static_multipliers
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = build_model(start_from(example("double_hinged")))
+    eq = model.equilibrium
+    ds = response_amplitude_operators(model, [0.628], [np.pi])
+    rao = ds.rao.values[0, 0].ravel()
+    assert np.all(np.isfinite(rao)) and np.abs(rao).max() > 0.1
+    J = rest_jacobian(model)                         # at the linearisation point
+    assert np.abs(J @ rao).max() < 1e-9 * np.abs(rao).max() * eq.length_scale
+    lam = static_multipliers(model)
+    assert np.abs(lam - eq.multipliers).max() <= 1e-9 * np.abs(eq.multipliers).max()
 
 
 def test_start_from_schema():

@@ -37,3 +37,15 @@ def critical_damping(model, dof: int, omega: float) -> float:
     return 2.0 * np.sqrt(system.stiffness[dof, dof] * (system.mass[dof, dof] + A[dof, dof]))
 
 
+
+
+def random_state(model, rng, position_scale=(1.0, 1.0, 0.3), rotation_scale=0.05,
+                 velocity_scale=(0.5, 0.5, 0.5, 0.02, 0.02, 0.02)) -> np.ndarray:
+    """A random state vector of the model near rest (positions, unit quaternions, velocities,
+    then standard-normal extra states, e.g. state-space radiation)."""
+    b = model.n_bodies
+    position = model.rest_position + rng.normal(scale=position_scale, size=(b, 3))
+    q = np.array([1.0, 0, 0, 0]) + rng.normal(scale=rotation_scale, size=(b, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    velocity = rng.normal(scale=velocity_scale, size=(b, 6))
+    return np.concatenate([position.ravel(), q.ravel(), velocity.ravel(), rng.normal(size=model.radiation.n_states)])

@@ -6,7 +6,9 @@ contact the motion along the normal is a half period of the mass-spring system: 
 pi sqrt(m / k), peak force v sqrt(k m), rebound at -v. The contact and separation times come
 from the located events (root tolerance 1e-10 s), so the contact time must hold far inside the
 1 % of the issue at any rtol: asserted to 1e-6 relative for rtol 1e-3 and 1e-8 (measured
-about 1e-9). The peak force is the largest output (every 0.01 s; sampling error
+about 1e-9). The event times themselves are exact to the step's tolerance (the state at an
+event comes from the continuous extension of the step that straddles it): 5e-8 s at
+rtol 1e-3. The peak force is the largest output (every 0.01 s; sampling error
 (omega dt)^2 / 8 = 1.3e-5 at omega = 1 rad/s): asserted to 1e-3.
 
 Line failure: a dry block held horizontally by three hawsers along x (two to the same bollard
@@ -47,7 +49,7 @@ def test_fender_impact_matches_the_mass_spring_half_period(rtol, engine):
     kinds = list(results.event_kind.values)
     assert kinds == ["contact", "separation"]
     t_contact, t_separation = results.event_time.values
-    assert t_contact == pytest.approx(5.0, rel=1e-9)               # 5 m gap at 1 m/s
+    assert t_contact == pytest.approx(5.0, rel=1e-6)               # 5 m gap at 1 m/s
     contact_time = t_separation - t_contact
     assert contact_time == pytest.approx(np.pi * np.sqrt(MASS / STIFFNESS), rel=1e-6)
     peak = float(results.fender_force.max())
@@ -57,6 +59,21 @@ def test_fender_impact_matches_the_mass_spring_half_period(rtol, engine):
     assert float(results.fender_force.min()) == 0.0                 # never pulls
     final = results.velocity.sel(body="block", dof="surge").values[-1]
     assert final == pytest.approx(-SPEED, rel=1e-5)                  # elastic rebound
+
+
+@pytest.mark.parametrize("rtol", [1e-3, 1e-5, 1e-8])
+def test_impact_with_steps_set_by_rtol_alone(rtol):
+    """Outputs every 1 s let the step grow to 4 s, so rtol alone sets the steps (14 steps for the
+    whole run at rtol 1e-3): the located contact still lasts the analytic half period within
+    1e-3 (measured 5.4e-4 at rtol 1e-3, 9e-7 at 1e-5, 2e-10 at 1e-8) and the rebound speed is
+    within 1 % (measured 0.25 % at rtol 1e-3)."""
+    case = impact_case(rtol)
+    case["simulation"]["output_interval"] = 1.0
+    results = simulate(build_model(case))
+    assert list(results.event_kind.values) == ["contact", "separation"]
+    contact_time = float(np.diff(results.event_time.values)[0])
+    assert contact_time == pytest.approx(np.pi * np.sqrt(MASS / STIFFNESS), rel=1e-3)
+    assert float(results.velocity.sel(body="block", dof="surge")[-1]) == pytest.approx(-SPEED, rel=0.01)
 
 
 BOLLARD, K_A, PRETENSION, BREAKING_LOAD = 50.0, 1.0e5, 1.0e5, 1.5e5

@@ -6,7 +6,7 @@ Cases. ``double_hinged`` (TC10) with its mooring made symmetric about the middle
 anchors do not balance in x and make the chain drift ~5 m, a slow transient unrelated to the
 joints. The radiation kernels are cut at 100 s: at 0.628 rad/s the A(w), B(w) they imply give
 RAOs within 0.4 % (of each group's largest) of the database's, as with the automatic 300 s, and
-the reference engine (the only one with joints) runs 2.5 times faster; the frequency domain uses
+the runs are 2.5 times faster; the frequency domain uses
 the database's A(w), B(w) directly. The slow mooring modes get 20 % and roll and pitch 5 % of
 critical linear damping (uncoupled estimate, as in test_regular_waves.py) in both domains.
 
@@ -92,7 +92,7 @@ def _compare(td, fd, what, report, amplitude_tol=0.02, phase_tol=5.0, floor=0.0)
 def test_hinged_pair_regular_waves_match_constrained_frequency_domain(direction):
     model = _quiet_build(hinged_pair(direction))
     ds = simulate(model)
-    assert ds.attrs["engine"] == "reference"
+    assert ds.attrs["engine"] == "compiled"
     assert ds.attrs["joint_violation_max_m"] < 1e-6 and ds.attrs["joint_violation_max_rad"] < 1e-8
     fd = response_amplitude_operators(model, [OMEGA], [np.radians(direction)])
     t = ds.time.values
@@ -270,6 +270,50 @@ def test_prismatic_heave_with_pto_matches_single_dof_formula():
     assert ds.joint_motion_units.values.tolist() == ["m"]
 
 
+@pytest.mark.slow
+def test_two_body_prismatic_pto_heave_and_absorbed_power_match_frequency_domain():
+    """Issue 3: a two-body wave energy converter. The hinged pair's cuboids joined instead by a
+    prismatic joint along z at the middle of the gap (relative heave free; relative rotations and
+    horizontal motions locked) with a PTO damper c = 1e7 N s/m, regular waves from 135 deg, 300 s.
+    The heave RAOs of both bodies and the mean absorbed power over the last 10 periods,
+    mean(c joint_velocity^2), against the frequency domain (its ``joint_absorbed_power``,
+    0.5 c w^2 |S|^2, times the amplitude squared) within 2 %.
+
+    Measured: heave 0.20 % and 0.23 %, phases within 0.5 deg; relative heave |S| 0.178 m/m, 0.5 %;
+    power 124 kW against 122.8 kW, 1.0 % (head seas: 1.5 %; the relative heave is the difference of
+    the two joint points' heave, about 10 % of each, so it carries the usual ~0.3 % TD-FD
+    difference of the motions ten-fold; for c = 2e6 N s/m, 2.4 %)."""
+    c_pto, direction = 1.0e7, 135.0
+    joint = {"type": "prismatic", "name": "pto", "bodies": ["cuboid1", "cuboid2"], "point": [26.28, 0.0, 6.02],
+             "axis": [0.0, 0.0, 1.0], "damping": c_pto}
+    model = _quiet_build(hinged_pair(direction, joints=[joint], duration=300.0))
+    ds = simulate(model)
+    assert ds.attrs["engine"] == "compiled"
+    assert ds.joint_velocity.attrs["units"].startswith("per joint")
+    fd = response_amplitude_operators(model, [OMEGA], [np.radians(direction)])
+    t = ds.time.values
+    eta = harmonic_amplitude(t, ds.wave_elevation.values, OMEGA, n_periods=6)
+    report = []
+    for b, body in enumerate(model.body_names):
+        td = harmonic_amplitude(t, ds.motion.values[:, b, 2], OMEGA, n_periods=6) / eta
+        expected = fd.rao.values[0, 0, b, 2]
+        report.append(f"{body} heave |TD| {abs(td):.4f} |FD| {abs(expected):.4f} "
+                      f"dphase {np.degrees(np.angle(td / expected)):.2f} deg")
+        assert abs(abs(td) - abs(expected)) < 0.02 * abs(expected), report[-1]
+        assert abs(np.angle(td / expected)) < np.radians(5.0), report[-1]
+    window = t >= t[-1] - 10 * 2 * np.pi / OMEGA
+    power_td = np.mean(c_pto * ds.joint_velocity.values[window, 0] ** 2)
+    power_fd = float(fd.joint_absorbed_power.values[0, 0, 0]) * AMPLITUDE ** 2
+    relative = harmonic_amplitude(t, ds.joint_motion.values[:, 0], OMEGA, n_periods=6) / eta
+    report.append(f"relative heave |TD| {abs(relative):.4f} |FD| {abs(fd.joint_motion.values[0, 0, 0]):.4f}; "
+                  f"absorbed power TD {power_td / 1e3:.2f} kW FD {power_fd / 1e3:.2f} kW")
+    print("\n  " + "\n  ".join(report))
+    assert abs(power_td - power_fd) < 0.02 * power_fd, report[-1]
+    # the rate is the derivative of the coordinate (central differences of the output)
+    rate = np.gradient(ds.joint_motion.values[:, 0], t)
+    assert np.max(np.abs(rate - ds.joint_velocity.values[:, 0])[5:-5]) < 1e-2 * np.abs(rate).max()
+
+
 def test_fixed_body_is_held_and_keeps_its_hydrodynamics():
     """``fixed: true`` welds a body to the earth (joint 'cuboid1:fixed'): it does not move, the
     other body still feels the interaction, the reaction holds the fixed body's loads."""
@@ -296,8 +340,8 @@ DRIFT_DURATION = 3600.0
 @pytest.mark.slow
 def test_no_drift_over_one_hour():
     """Oblique JONSWAP sea (Hs 2.5 m, Tp 10 s, 135 deg) on the hinged pair of the example (its own
-    asymmetric mooring), for 1 hour: 3 hours take the reference engine (the only one with joints
-    so far) 100 s, too long for CI; run with DURATION = 10800 they gave 5e-13 m at the outputs.
+    asymmetric mooring), for 1 hour: 3 hours took the reference engine 100 s, too long for CI;
+    run with DURATION = 10800 they gave 5e-13 m at the outputs.
     To keep it short: RK4 with 0.5 s steps
     (the drift of one step, before projection, is ~3e-5 m, so without projection it would
     accumulate), radiation kernels cut at 40 s, outputs every 30 s. Kernels cut at 100 s or less

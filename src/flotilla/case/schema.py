@@ -284,6 +284,9 @@ class _CurveSpec(Strict):
             if load is not None or self.of not in self._ARGUMENTS:
                 raise ValueError(f"a polynomial needs 'of' = one of {list(self._ARGUMENTS)} (its argument) "
                                  f"and no {self._LOAD!r} table")
+            if self.polynomial[0] < 0:
+                raise ValueError(f"the stiffness at zero {self.of}, c_1 = {self.polynomial[0]:g}, is negative; "
+                                 f"the curve must be non-decreasing (got polynomial {self.polynomial})")
             try:
                 check_polynomial(self.polynomial, "", math.inf if self.valid_to is None else self.valid_to)
             except ValueError as exc:

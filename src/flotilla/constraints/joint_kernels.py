@@ -93,35 +93,36 @@ X_A, X_B, P_A, P_B, A1, A2, A3, B1, B2, B3, V_A, W_A, V_B, W_B = range(14)
 
 
 @njit(cache=True)
-def _ends(jt, j, position, rotation, velocity, e):
-    """Global quantities of joint j into e (14, 3) (rows above); body a may be the earth
-    (``_ends``: x_a the global point, p_a, v_a, w_a zero, a_i = the frame)."""
-    a, b = jt.body_a[j], jt.body_b[j]
-    S = rotation[b]
+def _rotate(S, v):
+    """S @ v for a (3, 3) matrix and a 3-vector."""
+    return (S[0, 0] * v[0] + S[0, 1] * v[1] + S[0, 2] * v[2], S[1, 0] * v[0] + S[1, 1] * v[1] + S[1, 2] * v[2],
+            S[2, 0] * v[0] + S[2, 1] * v[1] + S[2, 2] * v[2])
+
+
+@njit(cache=True)
+def _body_end(body, local, frame, position, rotation, velocity, e, x, p, f, v):
+    """One end of a joint into e: rows x (joint point), p (lever arm), f..f+2 (frame rows in
+    global axes), v, v + 1 (velocity, angular velocity); the earth (body -1): local is the
+    global point, the frame is global, no lever arm or velocity."""
+    moving = body >= 0
+    S = rotation[max(body, 0)]
+    arm = _rotate(S, local) if moving else (0.0, 0.0, 0.0)
     for i in range(3):
-        e[P_B, i] = S[i, 0] * jt.local_b[j, 0] + S[i, 1] * jt.local_b[j, 1] + S[i, 2] * jt.local_b[j, 2]
-        e[X_B, i] = position[b, i] + e[P_B, i]
-        for r in range(3):
-            e[B1 + r, i] = S[i, 0] * jt.frame_b[j, r, 0] + S[i, 1] * jt.frame_b[j, r, 1] + S[i, 2] * jt.frame_b[j, r, 2]
-        e[V_B, i] = velocity[b, i]
-        e[W_B, i] = velocity[b, 3 + i]
-    if a < 0:
+        e[p, i] = arm[i]
+        e[x, i] = position[body, i] + arm[i] if moving else local[i]
+        e[v, i] = velocity[body, i] if moving else 0.0
+        e[v + 1, i] = velocity[body, 3 + i] if moving else 0.0
+    for r in range(3):
+        axis = _rotate(S, frame[r]) if moving else (frame[r, 0], frame[r, 1], frame[r, 2])
         for i in range(3):
-            e[X_A, i] = jt.local_a[j, i]
-            e[P_A, i] = 0.0
-            for r in range(3):
-                e[A1 + r, i] = jt.frame_a[j, r, i]
-            e[V_A, i] = 0.0
-            e[W_A, i] = 0.0
-        return
-    S = rotation[a]
-    for i in range(3):
-        e[P_A, i] = S[i, 0] * jt.local_a[j, 0] + S[i, 1] * jt.local_a[j, 1] + S[i, 2] * jt.local_a[j, 2]
-        e[X_A, i] = position[a, i] + e[P_A, i]
-        for r in range(3):
-            e[A1 + r, i] = S[i, 0] * jt.frame_a[j, r, 0] + S[i, 1] * jt.frame_a[j, r, 1] + S[i, 2] * jt.frame_a[j, r, 2]
-        e[V_A, i] = velocity[a, i]
-        e[W_A, i] = velocity[a, 3 + i]
+            e[f + r, i] = axis[i]
+
+
+@njit(cache=True)
+def _ends(jt, j, position, rotation, velocity, e):
+    """Global quantities of joint j into e (14, 3) (rows above; ``joints._ends``)."""
+    _body_end(jt.body_a[j], jt.local_a[j], jt.frame_a[j], position, rotation, velocity, e, X_A, P_A, A1, V_A)
+    _body_end(jt.body_b[j], jt.local_b[j], jt.frame_b[j], position, rotation, velocity, e, X_B, P_B, B1, V_B)
 
 
 @njit(cache=True)
@@ -289,10 +290,7 @@ def joint_reactions(jt, rotation, J, lam, out):
         for r in range(jt.offsets[j], jt.offsets[j + 1]):
             for k in range(6):
                 f[k] += J[r, 6 * b + k] * lam[r]
-        S = rotation[b]
-        p_b = (S[0, 0] * jt.local_b[j, 0] + S[0, 1] * jt.local_b[j, 1] + S[0, 2] * jt.local_b[j, 2],
-               S[1, 0] * jt.local_b[j, 0] + S[1, 1] * jt.local_b[j, 1] + S[1, 2] * jt.local_b[j, 2],
-               S[2, 0] * jt.local_b[j, 0] + S[2, 1] * jt.local_b[j, 1] + S[2, 2] * jt.local_b[j, 2])
+        p_b = _rotate(rotation[b], jt.local_b[j])
         moment = _sub((f[3], f[4], f[5]), _cross(p_b, (f[0], f[1], f[2])))
         for k in range(3):
             out[j, k] = f[k]

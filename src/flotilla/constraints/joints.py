@@ -45,6 +45,9 @@ Reactions (:func:`reaction_on_second_body`): the constraint force of each joint 
 [name]``, the force the earth exerts on that body), as force and moment about the joint point
 ``x_b``, global axes [N, N m]. Body a receives the opposite. The joint's spring/damper is not
 included (it is reported with the source ``connections``).
+
+Compiled form: :mod:`flotilla.constraints.joint_kernels` (numba) mirrors these functions one by
+one and is tested against them; this module stays the independent numpy reference.
 """
 
 from __future__ import annotations

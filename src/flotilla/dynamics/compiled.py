@@ -6,7 +6,9 @@ namedtuple of arrays that numba functions take as one argument (options become a
 flags; no Python object crosses the boundary). The radiation history (``history``, ``count``)
 is mutable state and passed separately. Every force comes from the force module's own compiled
 kernel (``accumulate_*``), so each force is written once in its compiled form beside its numpy
-reference.
+reference. Joints (``ModelArrays.joints``, kernels in ``constraints.joint_kernels``): with them
+:func:`_accelerations` solves the augmented system of ``EquationsOfMotion._constrained`` and
+:func:`project_model` / :func:`project_kernel` are the compiled ``EquationsOfMotion.project``.
 """
 
 from __future__ import annotations
@@ -44,7 +46,9 @@ ModelArrays = namedtuple("ModelArrays", [
     "joints",
     "contacts",
 ])
-"""Flat arrays of a compiled model (see :func:`pack_model` for shapes and units)."""
+"""Flat arrays of a compiled model (see :func:`pack_model` for shapes and units). ``contacts``
+(``dynamics.contacts.ContactArrays``) also carries the run's event state (broken lines, sides,
+the event log), mutable and fresh from each :func:`pack_model`."""
 
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
 
@@ -208,12 +212,14 @@ def _state_space_output(m, y, mu):
 
 
 @njit(cache=True)
-def mass_matrix_kernel(m, rotation, matrix):
-    """``M_rb(S) + A_inf`` (6B, 6B) into matrix (``EquationsOfMotion.mass_matrix``)."""
+def mass_matrix_kernel(m, rotation, matrix, inertia_global):
+    """``M_rb(S) + A_inf`` (6B, 6B) into matrix (``EquationsOfMotion.mass_matrix``) and the
+    inertia tensors about the CoGs in global axes ``S I S^T`` into inertia_global (B, 3, 3)."""
     matrix[:] = m.added_mass
     for b in range(m.n_bodies):
         S = rotation[b]
-        ig = S @ m.inertia[b] @ S.T
+        ig = inertia_global[b]
+        ig[:] = S @ m.inertia[b] @ S.T
         i = 6 * b
         for k in range(3):
             matrix[i + k, i + k] += m.mass[b]
@@ -232,11 +238,11 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     system = np.zeros((n + rows, n + rows))
     right = np.empty(n + rows)
     matrix = system[:n, :n]
-    mass_matrix_kernel(m, rotation, matrix)
+    inertia_global = np.empty((b_count, 3, 3))
+    mass_matrix_kernel(m, rotation, matrix, inertia_global)
     for b in range(b_count):
-        ig = rotation[b] @ m.inertia[b] @ rotation[b].T
         o = velocity[b, 3:6]
-        lw = ig @ o
+        lw = inertia_global[b] @ o
         i = 6 * b
         gyro = (-(o[1] * lw[2] - o[2] * lw[1]), -(o[2] * lw[0] - o[0] * lw[2]), -(o[0] * lw[1] - o[1] * lw[0]))
         for k in range(6):
@@ -326,7 +332,7 @@ def project_model(m, y, before):
     for b in range(b_count):
         quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation[b])
     weight = np.empty((6 * b_count, 6 * b_count))
-    mass_matrix_kernel(m, rotation, weight)
+    mass_matrix_kernel(m, rotation, weight, np.empty((b_count, 3, 3)))
     project_kernel(m.joints, b_count, y, weight, before)
 
 

@@ -4,22 +4,22 @@ Both engines add the forces of :mod:`flotilla.forces.hawsers` and :mod:`flotilla
 to the ``connections`` source. Their events are the sign changes of continuous functions of the
 state, in one vector of ``m = n_fenders + 2 n_hawsers`` entries (:func:`event_values`):
 
-==============================  ===============================  =====================  ===================
-entries                         function                         crossing down (+ -> -)  crossing up (- -> +)
-==============================  ===============================  =====================  ===================
-0 .. n_f - 1 (fender i)         gap - height [m]                 ``contact``             ``separation``
-n_f .. n_f + n_h - 1 (line j)   elongation [m]                   ``slack``               ``taut``
-n_f + n_h .. m - 1 (line j)     tension - breaking load [N]      -                       ``break``
-==============================  ===============================  =====================  ===================
+==============================  ============================  ======================  ====================
+entries                         function                      crossing down (+ to -)  crossing up (- to +)
+==============================  ============================  ======================  ====================
+0 .. n_f - 1 (fender i)         gap - height [m]              ``contact``             ``separation``
+n_f .. n_f + n_h - 1 (line j)   elongation [m]                ``slack``               ``taut``
+n_f + n_h .. m - 1 (line j)     tension - breaking load [N]   -                       ``break``
+==============================  ============================  ======================  ====================
 
 The *side* of each entry (value > 0) is part of the run's state with the lines' ``broken``
 flags; an entry is watched while it is *active*: the line is not broken, and for the break
 entry it has a breaking load. The integrators locate a change of side within an accepted step
 on the step's continuous extension and cut the step there (``integrate.events``,
-``dynamics.event_location``); :func:`fire` then records the event, flips the side and, for a
-break, sets ``broken``. The recorded value is the rate of the event function [m/s] (negative:
-approaching or slackening) for contact, separation, taut and slack, and the tension [N] for a
-break.
+``dynamics.event_location``); :meth:`ContactEvents.fire` (compiled: ``fire_events``) then
+records the event, flips the side and, for a break, sets ``broken``. The recorded value is the
+rate of the event function [m/s] (negative: approaching or slackening) for contact,
+separation, taut and slack, and the tension [N] for a break.
 
 The compiled engine keeps this state in :data:`ContactArrays` (``ModelArrays.contacts``): the
 model's arrays and, created fresh for each run by :func:`contact_arrays`, the mutable
@@ -59,8 +59,8 @@ bool (events located at the end of the current step), ``rates`` (m,) their recor
 
 
 def contact_arrays(model) -> ContactArrays:
-    """The :data:`ContactArrays` of a model, with a fresh run state (nothing broken, the sides
-    of the initial state)."""
+    """The :data:`ContactArrays` of a model, with a fresh run state: nothing broken, the sides
+    of the model's initial state (:func:`start_events` sets those of the run's actual start)."""
     f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     cast = lambda a: i8(a) if np.asarray(a).dtype.kind in "iu" else f8(a)  # noqa: E731
@@ -68,14 +68,20 @@ def contact_arrays(model) -> ContactArrays:
     values = dict(zip(_HAWSER, map(cast, _hawsers.kernel_arguments(hawsers))))
     values.update(zip(_FENDER, map(cast, _fenders.kernel_arguments(fenders))))
     m = fenders.count + 2 * hawsers.count
-    broken = hawsers.no_breaks()
     from .state import StateLayout
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
-    y0 = layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)
-    sides = event_values(model, layout.kinematics(y0), broken) > 0
-    return ContactArrays(**values, h_breaking_load=f8(hawsers.breaking_load), broken=broken, sides=sides,
-                         pending=np.zeros(m, dtype=np.bool_), rates=np.zeros(m),
-                         log=np.zeros((EVENT_CAPACITY, 4)), count=np.zeros(2, dtype=np.int64))
+    contacts = ContactArrays(**values, h_breaking_load=f8(hawsers.breaking_load), broken=hawsers.no_breaks(),
+                             sides=np.zeros(m, dtype=np.bool_), pending=np.zeros(m, dtype=np.bool_),
+                             rates=np.zeros(m), log=np.zeros((EVENT_CAPACITY if m else 1, 4)),
+                             count=np.zeros(2, dtype=np.int64))
+    start_events(contacts, model, layout.kinematics(
+        layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)))
+    return contacts
+
+
+def start_events(contacts: ContactArrays, model, kinematics) -> None:
+    """Set the sides of the compiled run state to those of the start state ``kinematics``."""
+    contacts.sides[:] = event_values(model, kinematics, contacts.broken) > 0
 
 
 # -- numpy reference ------------------------------------------------------------------------------
@@ -154,22 +160,26 @@ def events_table(model, log) -> dict:
 
 def contact_outputs(model, layout, y_out: np.ndarray, times: np.ndarray, log) -> dict:
     """Hawser tensions (n_out, n_h) [N], fender normal forces and deflections (n_out, n_f) at the
-    output states, a line counted broken from its break event on."""
+    output states, a line counted broken from its break event on (the compiled kernels, one
+    call for all outputs: the same for both engines)."""
+    from ..conventions import quaternion_to_matrix
     rows = np.asarray(log, dtype=float).reshape(-1, 4)
     breaks = rows[rows[:, 1] == BREAK]
-    n_out = len(times)
-    tension = np.zeros((n_out, model.hawsers.count))
-    force = np.zeros((n_out, model.fenders.count))
-    deflection = np.zeros((n_out, model.fenders.count))
-    for k in range(n_out):
-        kinematics = layout.kinematics(y_out[k])
-        broken = model.hawsers.no_breaks()
-        broken[breaks[breaks[:, 0] <= times[k], 2].astype(int)] = True
-        if model.hawsers.count:
-            tension[k] = _hawsers.hawser_tensions(model.hawsers, kinematics, broken)
-        if model.fenders.count:
-            _, force[k], deflection[k] = fender_forces(model.fenders, kinematics)
-    return dict(hawser_tension=tension, fender_force=force, fender_deflection=deflection)
+    n_out, b = len(times), model.n_bodies
+    break_time = np.full(model.hawsers.count, np.inf)
+    for t, _, line, _ in breaks:
+        break_time[int(line)] = min(break_time[int(line)], t)
+    c = contact_arrays(model)
+    out = dict(hawser_tension=np.zeros((n_out, model.hawsers.count)),
+               fender_force=np.zeros((n_out, model.fenders.count)),
+               fender_deflection=np.zeros((n_out, model.fenders.count)))
+    if model.hawsers.count + model.fenders.count:
+        position = np.ascontiguousarray(y_out[:, layout.position].reshape(n_out, b, 3))
+        rotation = np.ascontiguousarray(quaternion_to_matrix(y_out[:, layout.quaternion].reshape(n_out, b, 4)))
+        velocity = np.ascontiguousarray(y_out[:, layout.velocity].reshape(n_out, b, 6))
+        contact_output_kernel(c, np.asarray(times, dtype=float), break_time, position, rotation, velocity,
+                              out["hawser_tension"], out["fender_force"], out["fender_deflection"])
+    return out
 
 
 # -- compiled ---------------------------------------------------------------------------------------
@@ -214,3 +224,20 @@ def event_is_active(c, i):
     if c.broken[j]:
         return False
     return i < n_f + n_h or c.h_breaking_load[j] > 0.0
+
+
+@njit(cache=True)
+def contact_output_kernel(c, times, break_time, position, rotation, velocity, tension, force, deflection):
+    """:func:`contact_outputs` over the outputs (position (n_out, B, 3), rotation (n_out, B, 3, 3),
+    velocity (n_out, B, 6)); a line is broken from ``break_time`` [s] on."""
+    out = np.zeros((position.shape[1], 6))
+    for k in range(times.shape[0]):
+        for j in range(c.broken.shape[0]):
+            c.broken[j] = times[k] >= break_time[j]
+        accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind,
+                           c.h_x, c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping,
+                           position[k], rotation[k], velocity[k], c.broken, out, tension[k])
+        accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
+                           c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset,
+                           c.f_damping, c.f_friction, c.f_friction_velocity, position[k], rotation[k], velocity[k],
+                           out, force[k], deflection[k])

@@ -124,7 +124,7 @@ def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, us
                 c.rates[i] = g_start[i] + c.h_breaking_load[i - n_f - n_h]
             else:
                 c.rates[i] = (g[i] - g_lo[i]) / ((hi - lo) * h)
-    if theta >= 1.0:
+    if theta >= 1.0 or theta <= tolerance:    # at the end, or at the very start (grazing): no cut
         return t + h
     for i in range(n):
         y_new[i] = buffer[i]

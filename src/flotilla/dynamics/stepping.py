@@ -76,8 +76,9 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
     written at output_times into y_out (n_out, n_y), forces_out (n_out, B, 6, 6) and
     tensions_out (n_out, n_springs), the joint reactions into reactions_out (n_out, n_joints, 6).
     With joints every accepted state is projected onto them (``EquationsOfMotion.project``) and
-    joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a status code (module constants); on failure the
-    time is clock[0] and the body bad_body[0] (or -1).
+    joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a
+    status code (module constants); on failure the time is clock[0] and the body bad_body[0]
+    (or -1).
     """
     s = b.shape[0]
     n = y.shape[0]

@@ -35,7 +35,7 @@ from ..errors import ModelError
 from ..forces.hydrostatic import hydrostatic_force
 from ..forces.springs import spring_force
 from ..lines.catenary_force import catenary_forces
-from ..constraints.joints import (COMPONENTS, constraint_jacobian, joint_actuator_force,
+from ..constraints.joints import (COMPONENTS, constraint_jacobian, joint_actuator_force, joint_motion,
                                   reaction_on_second_body)
 from ..hydro.interpolate import check_frequency, coefficients_at, excitation_at
 from ..model.model import Model
@@ -63,8 +63,8 @@ def linearisation_point(model: Model) -> tuple[np.ndarray, np.ndarray]:
 
 
 def position_forces(model: Model, displacement: np.ndarray) -> np.ndarray:
-    """Hydrostatic, spring and catenary-line force (6B,) at a generalised displacement from the
-    linearisation point (:func:`linearisation_point`).
+    """Hydrostatic, spring, catenary-line, hawser and fender force (6B,) at a generalised
+    displacement from the linearisation point (:func:`linearisation_point`).
 
     displacement : (6B,) CoG translations [m] and rotation vectors [rad], global axes.
     MoorDyn lines are not linearised (the frequency domain omits them: a warning says so).
@@ -73,6 +73,9 @@ def position_forces(model: Model, displacement: np.ndarray) -> np.ndarray:
     total = hydrostatic_force(model.hydrostatics, kinematics) + spring_force(model.springs, kinematics)
     if model.catenaries.count:
         total = total + catenary_forces(model.catenaries, kinematics)[0]
+    if model.hawsers.count or model.fenders.count:     # at rest: no line broken, no velocity
+        from ..dynamics.contacts import contact_force
+        total = total + contact_force(model, kinematics, model.hawsers.no_breaks())
     return total.ravel()
 
 
@@ -258,7 +261,11 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
     Returns a Dataset with complex ``rao(omega, direction, body, dof)`` [m/m, rad/m] and
     ``excitation(omega, direction, body, dof)`` [N/m, N m/m], and (always; zero-length ``joint``
     without joints) ``joint_force(omega, direction, joint, component)`` [N/m, N m/m]: the joint
-    reactions on their second bodies per unit wave amplitude (moments about the joint points).
+    reactions on their second bodies per unit wave amplitude (moments about the joint points);
+    ``joint_motion(omega, direction, joint)`` [rad/m or m/m]: the free coordinates per unit
+    amplitude (linearised ``joints.joint_motion``); ``joint_absorbed_power(omega, direction,
+    joint)`` [W/m^2]: the mean power of each joint's damper per unit amplitude squared,
+    ``0.5 c w^2 |S|^2`` (multiply by the amplitude squared).
     """
     if model.hydro_database is None:
         raise ModelError("RAOs need a hydrodynamic database (no body has hydrodynamics)")
@@ -271,10 +278,12 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
     force = np.zeros_like(rao)
     joints = model.joints
     reactions = np.zeros((len(omega), len(directions), joints.count, 6), dtype=complex)
+    coordinate = np.zeros((len(omega), len(directions), joints.count), dtype=complex)
     if joints.count:
         rest = _kinematics_at(model, np.zeros(n))
         J0 = rest_jacobian(model)
         sensitivity = reaction_sensitivity(model, static_multipliers(model))
+        coordinate_gradient = _central(lambda d: joint_motion(joints, _kinematics_at(model, d))[0], n)
     for i, w in enumerate(omega):
         check_frequency(db, w, "frequency")
         Z = impedance(model, system, w)
@@ -284,6 +293,7 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
         for j in range(len(directions)) if joints.count else ():
             lam = np.linalg.lstsq(J0.T, Z @ rao[i, j] - force[i, j], rcond=None)[0]
             reactions[i, j] = reaction_on_second_body(joints, rest, lam, J0) + sensitivity @ rao[i, j]
+            coordinate[i, j] = coordinate_gradient @ rao[i, j]
     shape = (len(omega), len(directions), model.n_bodies, 6)
     dims = ("omega", "direction", "body", "dof")
     return xr.Dataset(
@@ -293,12 +303,20 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
                                                      "units": "N/m (forces), N m/m (moments)"}),
          "joint_force": (("omega", "direction", "joint", "component"), reactions, {
              "long_name": "joint constraint reaction on the second body per unit amplitude, moment about the "
-                          "joint point, global axes", "units": "fx, fy, fz: N/m; mx, my, mz: N m/m"})},
+                          "joint point, global axes", "units": "fx, fy, fz: N/m; mx, my, mz: N m/m"}),
+         "joint_motion": (("omega", "direction", "joint"), coordinate, {
+             "long_name": "free coordinate of the joint (hinge angle, prismatic displacement) per unit amplitude",
+             "units": "per joint: joint_motion_units per m (rad/m or m/m)"}),
+         "joint_absorbed_power": (("omega", "direction", "joint"),
+                                  0.5 * joints.damping * omega[:, None, None] ** 2 * np.abs(coordinate) ** 2, {
+             "long_name": "mean power absorbed by the joint's damper per unit amplitude squared, 0.5 c w^2 |S|^2",
+             "units": "W/m^2"})},
         coords={"omega": ("omega", omega, {"units": "rad/s"}),
                 "direction": ("direction", directions, {"units": "rad",
                                                         "long_name": "wave direction (where waves go), ccw from +x"}),
                 "body": list(model.body_names), "dof": list(DOF_NAMES),
-                "joint": ("joint", np.array(list(joints.names), dtype=str)), "component": list(COMPONENTS)},
+                "joint": ("joint", np.array(list(joints.names), dtype=str)), "component": list(COMPONENTS),
+                "joint_motion_units": ("joint", np.array(list(joints.motion_units), dtype=str))},
         attrs={"title": "Flotilla frequency-domain response", "case_name": model.name},
     )
 

@@ -179,12 +179,17 @@ class HydroDatabase:
         from .hydrostatics import move_pressure_stiffness
 
         new = np.asarray(new_reference_points, dtype=float).reshape(self.n_bodies, 3)
-        T = np.zeros((self.n_dofs, self.n_dofs))
-        for b in range(self.n_bodies):
-            T[6 * b:6 * b + 6, 6 * b:6 * b + 6] = rigid_transform_matrix(new[b] - self.reference_points[b])
+        nb = self.n_bodies
+        blocks = np.array([rigid_transform_matrix(new[b] - self.reference_points[b]) for b in range(nb)])
 
         def square(a):
-            return None if a is None else T @ a @ T.T
+            """T a T^T for the block-diagonal T of ``blocks``, a (..., 6B, 6B): per 6 x 6 block,
+            O(B^2) rather than O(B^4) for many bodies."""
+            if a is None:
+                return None
+            split = a.reshape(a.shape[:-2] + (nb, 6, nb, 6))
+            out = np.einsum("aij,...ajbk,blk->...aibl", blocks, split, blocks, optimize=True)
+            return out.reshape(a.shape)
 
         stiffness = self.hydrostatic_stiffness
         if stiffness is not None:
@@ -203,11 +208,13 @@ class HydroDatabase:
                     new[b], self.water_density, self.gravity)
         return replace(
             self,
-            added_mass=np.einsum("ij,wjk,lk->wil", T, self.added_mass, T),
-            radiation_damping=np.einsum("ij,wjk,lk->wil", T, self.radiation_damping, T),
+            added_mass=square(self.added_mass),
+            radiation_damping=square(self.radiation_damping),
             added_mass_infinite=square(self.added_mass_infinite),
             added_mass_zero=square(self.added_mass_zero),
-            excitation=np.einsum("ij,wdj->wdi", T, self.excitation),
+            excitation=np.einsum("aij,wdaj->wdai", blocks,
+                                 self.excitation.reshape(self.excitation.shape[:2] + (nb, 6))
+                                 ).reshape(self.excitation.shape),
             hydrostatic_stiffness=stiffness,
             reference_points=new.copy(),
         )

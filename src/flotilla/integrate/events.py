@@ -16,7 +16,8 @@ that changed side, its root is located on the step's continuous extension
 earliest root (and every root within the tolerance of it) is the event. The state there, just
 past the root, is the new end of the step. An entry whose side at the step's start already is
 the new one (a grazing contact shorter than the tolerance) fires at the step end without a
-root search.
+root search, and so does a root within the tolerance of the step's start (no step of zero
+length is taken).
 """
 
 from __future__ import annotations
@@ -59,7 +60,7 @@ def illinois(g, lo: float, g_lo: float, hi: float, g_hi: float, tolerance: float
     return hi
 
 
-def locate(events, t: float, y: np.ndarray, f: np.ndarray, h: float, k: np.ndarray, beta: np.ndarray,
+def locate(events, t: float, y: np.ndarray, h: float, k: np.ndarray, beta: np.ndarray,
            delta: np.ndarray | None, y_new: np.ndarray):
     """The earliest event of the accepted step [t, t + h] whose continuous extension is
     ``y + h sum b_i(theta) k_i + blend(theta) delta`` (``k`` with its last row f(t + h, y_new)).
@@ -87,8 +88,11 @@ def locate(events, t: float, y: np.ndarray, f: np.ndarray, h: float, k: np.ndarr
             roots[n] = illinois(lambda x: values(x)[i], 0.0, g_start[i], 1.0, g_end[i], tolerance)
     theta = float(roots.min())
     indices = crossed[roots <= theta + tolerance]
-    y_event = y_new.copy() if theta >= 1.0 else state(theta)
     d = min(RATE_STEP, theta, 1.0 - theta) or RATE_STEP
     lo, hi = max(theta - d, 0.0), min(theta + d, 1.0)
     rates = (values(hi) - values(lo)) / ((hi - lo) * h)
-    return theta, y_event, indices, values(theta), rates
+    g_event = values(theta)
+    if theta <= tolerance:
+        theta = 1.0      # at the step's very start (a grazing contact): no zero-length step
+    y_event = y_new.copy() if theta >= 1.0 else state(theta)
+    return theta, y_event, indices, g_event, rates

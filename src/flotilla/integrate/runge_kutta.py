@@ -17,7 +17,10 @@
 Order of events for an accepted step from ``t`` to ``t_new``: raw ``y_new`` from the step ->
 ``y_new = project(y_new)`` -> ``f_new = rhs(t_new, y_new)`` -> ``on_step(t, y, f, t_new, y_new,
 f_new)`` (if it returns an array, that is the new ``y_new`` and ``f_new`` is re-evaluated) ->
-dense output at the output times in ``(t, t_new]``.
+dense output at the output times in ``(t, t_new]``. With an event handler (``events``,
+:mod:`flotilla.integrate.events`), an event found in the step moves ``t_new`` back to the event
+(the state there from the continuous extension, projected, and ``f`` there) before ``on_step``;
+the handler's ``fire`` runs after the dense output.
 """
 
 from __future__ import annotations
@@ -475,12 +478,14 @@ def integrate(
         k_end[:] = f_new
         delta = y_new - (y + np.dot(h * tableau.b_float, k[:s])) if modified else None
         fire = None
+        cut = False      # the step ends at an event: the outputs keep the uncut step's delta
         if events is not None:
-            located = locate_event(events, t, y, f, h, k, beta, delta, y_new)
+            located = locate_event(events, t, y, h, k, beta, delta, y_new)
             if located is not None:
                 theta, y_event, indices, g_event, rates = located
                 fire = (indices, g_event, rates)
                 if theta < 1.0:
+                    cut = True
                     t_new = t + theta * h
                     y_new = _as_state(project(y_event) if project is not None else y_event, n, "project", t_new)
                     f_new = _check_rhs_value(rhs(t_new, y_new), n, t_new)
@@ -500,7 +505,7 @@ def integrate(
         if i_out < n_out and out_t[i_out] <= t_new:
             j_out = int(np.searchsorted(out_t, t_new, side="right"))
             theta = (out_t[i_out:j_out] - t) / h
-            if fire is None and modified:
+            if not cut and modified:
                 delta = y_new - (y + np.dot(h * tableau.b_float, k[:s]))
             evaluate_dense(y, h, k, beta, theta, out_y[i_out:j_out], delta)
             if out_t[j_out - 1] == t_new:

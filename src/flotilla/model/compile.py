@@ -185,7 +185,7 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
     log.info("radiation kernels: cut-off time %.1f s, round-trip error of B %.2f %% of peak", cutoff, 100 * error)
     n_lag = int(round(cutoff / dt)) + 1
     time = np.arange(n_lag) * dt
-    kernel_db = kernel_db[:n_lag]
+    kernel_db = retardation.truncated(kernel_db, n_lag)     # a new array: the longer probe is freed
     fitted = retardation.infinite_frequency_added_mass(db.omega, db.added_mass, time, kernel_db)
     a_inf_db = fitted
     if db.added_mass_infinite is None:
@@ -205,6 +205,8 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
              "entry's peak", 100 * float(np.max(np.diag(tail_db))))
 
     def embed(block):
+        if len(dof_map) == n and np.array_equal(dof_map, np.arange(n)):
+            return block            # every body is wet: the database's DOFs are the model's
         out = np.zeros(block.shape[:-2] + (n, n))
         out[..., dof_map[:, None], dof_map[None, :]] = block
         return out

@@ -56,9 +56,9 @@ def compile_hawsers(case: Case, names: list[str]) -> HawserModel:
                 damping=c.damping, breaking_load=c.breaking_load or 0.0))
         except ValueError as exc:
             message = str(exc).split(": ", 1)[-1]
-            raise CaseFileError(_field_of(message, field, {"pretension": "pretension", "coincide": "point",
-                                                           "unstretched length": "unstretched_length"}),
-                                message, show_value=False) from None
+            keys = {"pretension": "pretension", "never reaches": "pretension", "coincide": "point",
+                    "unstretched length": "unstretched_length"}
+            raise CaseFileError(_field_of(message, field, keys), message, show_value=False) from None
     return _concatenate(HawserModel, models, compile_empty()[0])
 
 

@@ -27,6 +27,32 @@ from __future__ import annotations
 import numpy as np
 
 
+def _nonzero_columns(array: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``array`` (m, n, n) flattened to (m, n * n) and the indices of its columns that are not
+    all zero: the radiation functions below work on those entries only, so that a model of many
+    bodies without interaction (block-diagonal coefficients) costs memory and time in
+    proportion to its non-zero entries, not to (6N)^2."""
+    flat = array.reshape(array.shape[0], -1)
+    return flat, np.flatnonzero(np.any(flat != 0.0, axis=0))
+
+
+def _scatter(values: np.ndarray, columns: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """(m, k) values of the flattened columns ``columns`` into zeros of ``(m,) + shape``."""
+    out = np.zeros((values.shape[0], int(np.prod(shape))))
+    out[:, columns] = values
+    return out.reshape((values.shape[0],) + shape)
+
+
+def _trapezoid_weights(t: np.ndarray) -> np.ndarray:
+    """Weights of the trapezoid rule on the nodes ``t``."""
+    w = np.zeros_like(t)
+    if len(t) > 1:
+        dt = np.diff(t)
+        w[:-1] += dt / 2
+        w[1:] += dt / 2
+    return w
+
+
 def retardation_functions(omega: np.ndarray, damping: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Retardation functions ``K(t)`` [N/m/s, N/s, N m/s ...] on the time grid ``t`` [s].
 
@@ -43,22 +69,29 @@ def retardation_functions(omega: np.ndarray, damping: np.ndarray, t: np.ndarray)
     omega = np.asarray(omega, dtype=float)
     damping = np.asarray(damping, dtype=float)
     t = np.asarray(t, dtype=float)
+    flat, columns = _nonzero_columns(damping)
     w = np.concatenate([[0.0], omega])                      # nodes
-    b = np.concatenate([np.zeros((1,) + damping.shape[1:]), damping], axis=0)
-    slopes = np.diff(b, axis=0) / np.diff(w)[:, None, None]   # (n_seg, n, n)
-    out = np.empty((len(t),) + damping.shape[1:])
-    for i, ti in enumerate(t):
-        if ti * (w[-1] - w[0]) < 1e-9:
-            # trapezoid is exact for piecewise-linear B at t = 0
-            out[i] = np.trapezoid(b, w, axis=0)
-            continue
-        sin_wt = np.sin(w * ti)
-        cos_wt = np.cos(w * ti)
+    b = np.concatenate([np.zeros((1, len(columns))), flat[:, columns]], axis=0)
+    slopes = np.diff(b, axis=0) / np.diff(w)[:, None]         # (n_seg, k)
+    out = np.empty((len(t), len(columns)))
+    at_zero = t * (w[-1] - w[0]) < 1e-9
+    # trapezoid is exact for piecewise-linear B at t = 0
+    out[at_zero] = np.trapezoid(b, w, axis=0)
+    ti = t[~at_zero][:, None]
+    if ti.size:
+        sin_wt, cos_wt = np.sin(w[None] * ti), np.cos(w[None] * ti)
         # int_a^b (B_a + s (w - a)) cos(w t) dw = [B(w) sin(w t) / t]_a^b + s [cos(w t) / t^2]_a^b
-        boundary = (b[-1] * sin_wt[-1] - b[0] * sin_wt[0]) / ti
-        slope_term = np.tensordot(np.diff(cos_wt), slopes, axes=(0, 0)) / ti**2
-        out[i] = boundary + slope_term
-    return (2.0 / np.pi) * out
+        boundary = (sin_wt[:, -1:] * b[-1] - sin_wt[:, :1] * b[0]) / ti
+        out[~at_zero] = boundary + (np.diff(cos_wt, axis=1) / ti ** 2) @ slopes
+    out *= 2.0 / np.pi
+    return _scatter(out, columns, damping.shape[1:])
+
+
+def truncated(kernel: np.ndarray, n_lag: int) -> np.ndarray:
+    """A new array of the first ``n_lag`` samples of ``kernel`` (n_t, n, n), built through its
+    non-zero entries so that the peak memory stays near the size of the result."""
+    flat, columns = _nonzero_columns(kernel[:n_lag])
+    return _scatter(flat[:, columns], columns, kernel.shape[1:])
 
 
 def significant_entries(peak: np.ndarray, relative_threshold: float = 1e-3) -> np.ndarray:
@@ -75,13 +108,13 @@ def significant_entries(peak: np.ndarray, relative_threshold: float = 1e-3) -> n
 def cutoff_time(t: np.ndarray, kernel: np.ndarray, kernel_tolerance: float = 0.01,
                 minimum: float = 5.0) -> float:
     """Cut-off time [s]: after it every significant entry stays below ``tolerance`` x its peak."""
-    magnitude = np.abs(kernel)
-    peak = magnitude.max(axis=0)
+    peak = np.maximum(kernel.max(axis=0), -kernel.min(axis=0))    # |K| peak without a copy of K
     mask = significant_entries(peak)
     if not mask.any():
         return float(min(minimum, t[-1]))
-    relative = np.where(mask[None], magnitude / np.where(peak > 0, peak, 1.0)[None], 0.0)
-    above = np.nonzero(relative.max(axis=(1, 2)) > kernel_tolerance)[0]
+    columns = np.flatnonzero(mask.ravel())
+    relative = np.abs(kernel.reshape(len(t), -1)[:, columns]) / peak.ravel()[columns]
+    above = np.nonzero(relative.max(axis=1) > kernel_tolerance)[0]
     last = t[above[-1]] if len(above) else 0.0
     return float(np.clip(last, minimum, t[-1]))
 
@@ -123,15 +156,20 @@ def round_trip_cutoff_time(t: np.ndarray, kernel: np.ndarray, omega: np.ndarray,
 def added_mass_from_kernel(t: np.ndarray, kernel: np.ndarray, omega: np.ndarray,
                            added_mass_infinite: np.ndarray) -> np.ndarray:
     """``A(w) = A_inf - (1/w) int_0^Tc K(t) sin(w t) dt`` (trapezoid on the kernel grid)."""
-    sin = np.sin(np.outer(omega, t))                          # (n_w, n_t)
-    integral = np.trapezoid(sin[:, :, None, None] * kernel[None], t, axis=1)
-    return added_mass_infinite[None] - integral / omega[:, None, None]
+    return added_mass_infinite[None] - _transform(np.sin, t, kernel, omega) / omega[:, None, None]
 
 
 def damping_from_kernel(t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """``B(w) = int_0^Tc K(t) cos(w t) dt`` (trapezoid on the kernel grid)."""
-    cos = np.cos(np.outer(omega, t))
-    return np.trapezoid(cos[:, :, None, None] * kernel[None], t, axis=1)
+    return _transform(np.cos, t, kernel, omega)
+
+
+def _transform(function, t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """``int_0^Tc K(t) function(w t) dt`` (n_w, n, n), trapezoid on the kernel grid, over the
+    non-zero entries only."""
+    flat, columns = _nonzero_columns(kernel)
+    weighted = function(np.outer(omega, t)) * _trapezoid_weights(np.asarray(t, dtype=float))[None]
+    return _scatter(weighted @ flat[:, columns], columns, kernel.shape[1:])
 
 
 def infinite_frequency_added_mass(omega: np.ndarray, added_mass: np.ndarray, t: np.ndarray,

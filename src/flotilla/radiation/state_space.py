@@ -108,7 +108,11 @@ Perez & Fossen (2008); Golub & Pereyra (1973); Gustavsen & Semlyen (2001).
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import logging
+import os
+import pathlib
+import pickle
 import time as _time
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -119,6 +123,8 @@ from scipy import optimize
 log = logging.getLogger(__name__)
 
 _NYQUIST_FACTOR = 3.0      # ERA sampling: Nyquist frequency = this x the band edge
+_VF_PAIRS = (6, 10, 14, 18, 22, 26, 30)   # vector fitting: complex pole pairs tried, in order
+_VF_REAL = 4                              # and real poles
 
 
 @contextmanager
@@ -576,9 +582,66 @@ def _era_poles(svd, order: int, dt: float, min_decay: float):
     return p[is_real].real.copy(), p[~is_real & (p.imag > 0)].copy()
 
 
-def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal):
+def _vector_fit_poles(s: np.ndarray, h: np.ndarray, n_pairs: int, n_real: int, bandwidth: float,
+                      min_decay: float, iterations: int = 8):
+    """Poles of a strictly proper rational fit of ``h(s)`` by relaxed vector fitting
+    (Gustavsen & Semlyen 1999, Gustavsen 2006), ``s = -i w``.
+
+    Starting poles: ``n_pairs`` lightly damped pairs spread over ``(0, 3 w_band]`` and
+    ``n_real`` real poles log-spaced over ``[1e-3, 1] w_band`` (the slow non-oscillating part
+    of a kernel whose damping starts linearly from zero). Unstable poles are reflected and every
+    pole decays at least at ``min_decay``. Returns (real poles, complex poles in the upper half).
+    """
+    beta = np.linspace(3.0 * bandwidth / n_pairs, 3.0 * bandwidth, n_pairs)
+    pc = -beta / 50.0 + 1j * beta
+    pr = -np.geomspace(1e-3, 1.0, n_real) * bandwidth if n_real else np.zeros(0)
+    weight = 1.0 / max(np.abs(h).max(), 1e-300)
+    hw = h * weight
+    n_w = len(s)
+    for _ in range(iterations):
+        nr, nc = len(pr), len(pc)
+        E = 1.0 / (s[:, None] - pc[None, :])
+        Ec = 1.0 / (s[:, None] - np.conj(pc)[None, :])
+        Phi = np.concatenate([1.0 / (s[:, None] - pr[None, :]), E + Ec, 1j * (E - Ec)], axis=1)
+        N = Phi.shape[1]
+        M = np.concatenate([Phi, -hw[:, None] * Phi, -hw[:, None]], axis=1)
+        M = np.concatenate([M.real, M.imag])
+        # relaxation (Gustavsen 2006): sigma = d + sum c_n phi_n with the sum of Re sigma fixed
+        relax = np.concatenate([np.zeros(N), Phi.real.sum(axis=0), [n_w]])
+        scale = np.linalg.norm(hw) / n_w
+        M = np.concatenate([M, scale * relax[None, :]])
+        rhs = np.zeros(len(M))
+        rhs[-1] = scale * n_w
+        norms = np.linalg.norm(M, axis=0)
+        norms[norms == 0] = 1.0
+        x = np.linalg.lstsq(M / norms, rhs, rcond=None)[0] / norms
+        sigma, d = x[N:2 * N], x[2 * N]
+        if abs(d) < 1e-8:
+            d = 1e-8 if d >= 0 else -1e-8
+        # zeros of sigma: eigenvalues of A - b sigma^T / d for the real realisation of the basis
+        A = np.zeros((N, N))
+        b = np.zeros(N)
+        A[np.arange(nr), np.arange(nr)] = pr
+        b[:nr] = 1.0
+        for i, p in enumerate(pc):
+            i1, i2 = nr + i, nr + nc + i
+            A[i1, i1] = A[i2, i2] = p.real
+            A[i1, i2], A[i2, i1] = p.imag, -p.imag
+            b[i1] = 2.0
+        z = np.linalg.eigvals(A - np.outer(b, sigma) / d)
+        z = np.minimum(-np.abs(z.real), -min_decay) + 1j * z.imag
+        is_real = np.abs(z.imag) <= 1e-9 * np.maximum(np.abs(z), 1e-30)
+        pr, pc = z[is_real].real.copy(), z[~is_real & (z.imag > 0)].copy()
+    return pr, pc
+
+
+def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal, vf=None,
+                vf_order=0):
     """Lowest order whose errors are within ``goal`` (< tolerance, headroom for the passivity
-    enforcement); else the best fit if it is within ``tolerance``. Returns (fit, ok)."""
+    enforcement); else the best fit if it is within ``tolerance``. Returns (fit, ok).
+
+    Orders 2 to ``max_order`` take ERA's poles; then, with ``vf = (s, K_hat(s))``, orders up to
+    ``vf_order`` take vector fitting's."""
     tried = []
 
     def finish(rec, limit):
@@ -596,10 +659,27 @@ def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal):
             return rec, True
     if not tried:
         raise ValueError("no pole found for a radiation kernel entry")
-    # refinement (variable projection + IRLS) of the most promising orders: the lowest ones
+    era = list(tried)
+    # higher orders: poles by vector fitting of K_hat(w) (frequency domain), which follows the
+    # sharp, delayed resonances of the coupling kernels where ERA's poles of K(t) do not
+    if vf is not None and vf_order > max_order:
+        s, h = vf
+        for n_pairs in _VF_PAIRS:
+            if 2 * n_pairs + _VF_REAL > vf_order:
+                break
+            pr, pc = _vector_fit_poles(s, h, n_pairs, _VF_REAL, target.bandwidth, target.min_decay)
+            c = target.solve(pr, pc)
+            rec = dict(pr=pr, pc=pc, c=c, score=target.errors(pr, pc, c, refs).max())
+            if goal < rec["score"] <= 2.5 * goal:
+                c = target.irls(pr, pc, c, refs, iterations=4)
+                rec.update(c=c, score=target.errors(pr, pc, c, refs).max())
+            tried.append(rec)
+            if rec["score"] <= goal and finish(rec, goal):
+                return rec, True
+    # refinement (variable projection + IRLS) of the most promising ERA orders: the lowest ones
     # within 4x the goal, then the best one and the largest one
-    near = [r for r in tried if r["score"] <= 4 * goal][:3]
-    candidates = near + sorted(tried, key=lambda r: r["score"])[:1] + tried[-1:]
+    near = [r for r in era if r["score"] <= 4 * goal][:3]
+    candidates = near + sorted(era, key=lambda r: r["score"])[:1] + era[-1:]
     seen = set()
     for rec in candidates:
         n_states = len(rec["pr"]) + 2 * len(rec["pc"])
@@ -825,7 +905,7 @@ def _bandwidth(time, kernel, diag_peak):
 def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None = None,
                   added_mass: np.ndarray | None = None, damping: np.ndarray | None = None,
                   added_mass_infinite: np.ndarray | None = None, *, tolerance: float = 0.01,
-                  max_order: int = 20, significance: float = 1e-3,
+                  max_order: int = 20, vector_fit_order: int = 64, significance: float = 1e-3,
                   inactive: float = 1e-6, reciprocity_tolerance: float = 0.05,
                   enforce_passivity: bool = True, passivity_slack: float = 0.0
                   ) -> RadiationStateSpace:
@@ -841,7 +921,9 @@ def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None
         report the errors against the database (``database_*_errors``).
     added_mass_infinite : (n, n) ``A_inf``, needed with ``added_mass`` for that report.
     tolerance : relative accuracy target (time domain, B and A), 1 % by default.
-    max_order : largest number of states per entry.
+    max_order : largest number of states per entry with ERA's poles.
+    vector_fit_order : largest number of states per entry with vector fitting's poles (tried
+        when ERA's do not meet the target; 0: ERA only).
     significance : entries below ``significance * sqrt(peak_kk peak_jj)`` are dropped.
     inactive : DOFs whose diagonal peak is below ``inactive`` x the largest diagonal peak of the
         same kind (translation / rotation) are dropped entirely.
@@ -854,14 +936,55 @@ def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None
         ``tolerance * (1 + passivity_slack)`` and left to convolution otherwise. Default 0:
         every realised entry meets ``tolerance``.
     """
+    arguments = (time, kernel, omega, added_mass, damping, added_mass_infinite, tolerance,
+                 max_order, vector_fit_order, significance, inactive, reciprocity_tolerance,
+                 enforce_passivity, passivity_slack)
+    path = _cache_path(arguments)
+    if path is not None and path.exists():
+        try:
+            with open(path, "rb") as handle:
+                system = pickle.load(handle)
+            log.info("radiation state space: %d states, read from the cache %s", system.n_states, path)
+            return system
+        except Exception:                               # a damaged or stale entry: refit
+            pass
     with _single_threaded_blas():
-        return _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite,
-                              tolerance, max_order, significance, inactive,
-                              reciprocity_tolerance, enforce_passivity, passivity_slack)
+        system = _fit_radiation(*arguments)
+    if path is not None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            partial = path.with_suffix(f".{os.getpid()}.tmp")
+            with open(partial, "wb") as handle:
+                pickle.dump(system, handle)
+            os.replace(partial, path)
+        except OSError:
+            pass
+    return system
+
+
+def _cache_path(arguments):
+    """File of a cached fit: ``$FLOTILLA_CACHE_DIR`` (default ``~/.cache/flotilla``), named
+    by a hash of this module's source and of every input and option (so any change of the
+    code or the data refits); None when ``FLOTILLA_CACHE_DIR`` is empty (no cache)."""
+    root = os.environ.get("FLOTILLA_CACHE_DIR", os.path.join(os.path.expanduser("~"), ".cache", "flotilla"))
+    if not root:
+        return None
+    try:
+        digest = hashlib.sha256(pathlib.Path(__file__).read_bytes())
+    except OSError:
+        return None
+    for value in arguments:
+        if isinstance(value, np.ndarray) or (value is not None and not np.isscalar(value)):
+            array = np.ascontiguousarray(value, dtype=float)
+            digest.update(str(array.shape).encode())
+            digest.update(array.tobytes())
+        else:
+            digest.update(repr(value).encode())
+    return pathlib.Path(root) / "state_space" / f"{digest.hexdigest()[:32]}.pkl"
 
 
 def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite, tolerance,
-                   max_order, significance, inactive, reciprocity_tolerance,
+                   max_order, vector_fit_order, significance, inactive, reciprocity_tolerance,
                    enforce_passivity, passivity_slack) -> RadiationStateSpace:
     started = _time.perf_counter()
     time = np.asarray(time, dtype=float)
@@ -898,6 +1021,12 @@ def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite
     trap = np.full(n_t, dt)
     trap[0] *= 0.5
     trap[-1] *= 0.5
+    # vector fitting's data: K_hat on a grid 4 times denser than the reference frequencies in
+    # the band (the kernel's transform between them is part of what the convolution reproduces)
+    # and up to 3 w_band above it
+    omega_vf = np.concatenate([np.linspace(omega.min(), w_band, 4 * len(omega)),
+                               np.linspace(w_band, 3.0 * w_band, 51)[1:]])
+    transform_vf = np.exp(1j * np.outer(omega_vf, time)) * trap[None, :]
     # the fit also sees the kernel's transform above the band (where it is ~0): without it the
     # fitted B is an unconstrained extrapolation there, and passivity fails out of band
     omega_fit = np.concatenate([omega, np.linspace(omega.max(), 3.0 * w_band, 101)[1:]])
@@ -958,7 +1087,8 @@ def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite
             if rows < 2:
                 raise ValueError("kernel too short for a state-space fit")
             rec, ok = _fit_target(target, refs, _era(h, rows), dt_s, tolerance, max_order,
-                                  headroom * tolerance)
+                                  headroom * tolerance, (-1j * omega_vf, transform_vf @ sym),
+                                  vector_fit_order)
             for (a, b) in members:
                 errors[a, b], damping_errors[a, b], added_mass_errors[a, b] = rec["errors"][0]
             if not ok:

@@ -13,8 +13,9 @@ Names (fixed; other tools read them):
   (catenary lines, MoorDyn lines, then the hawsers, equal at both ends);
 - ``fender_force(time, fender)`` [N], ``fender_deflection(time, fender)`` [m]: normal reaction
   and compression of each fender;
-- ``event_time``, ``event_kind``, ``event_object``, ``event_value`` (event): the located events
-  (contact, separation, taut, slack, break; see ``dynamics.contacts``);
+- ``event_time`` [s], ``event_value`` (event), with the coordinates ``event_kind`` and
+  ``event_object`` (event): the located events (contact, separation, taut, slack, break; see
+  ``dynamics.contacts``);
 - ``force(time, body, dof, source)`` [N, N m]: generalised force about the CoG, global axes
   (the joints' constraint forces are not a source: see ``joint_force``);
 - ``joint_force(time, joint, component)`` [N, N m]: constraint reaction of each joint on its
@@ -23,7 +24,10 @@ Names (fixed; other tools read them):
 - ``joint_motion(time, joint)``: the joint's free coordinate, hinge angle [rad] or prismatic
   displacement [m] from rest (0 for ball and fixed joints); the unit of each joint is the
   coordinate ``joint_motion_units(joint)``, its type ``joint_type(joint)``. Models without
-  joints have a zero-length ``joint`` dimension.
+  joints have a zero-length ``joint`` dimension;
+- ``joint_velocity(time, joint)``: the rate of ``joint_motion`` (hinge [rad/s], prismatic
+  [m/s], 0 for ball and fixed joints); for example a PTO damper ``c`` absorbs
+  ``c joint_velocity^2`` [W].
 
 Attributes: units on every variable, the case file's text, the package version, the
 integrator's statistics ``integrator_steps``, ``integrator_rejected_steps``,
@@ -59,7 +63,8 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                   connection_force: np.ndarray, force: np.ndarray, sources: tuple[str, ...],
                   attributes: dict, joint_names: tuple[str, ...] = (), joint_types: tuple[str, ...] = (),
                   joint_motion_units: tuple[str, ...] = (), joint_force: np.ndarray | None = None,
-                  joint_motion: np.ndarray | None = None, line_names: tuple[str, ...] = (),
+                  joint_motion: np.ndarray | None = None, joint_velocity: np.ndarray | None = None,
+                  line_names: tuple[str, ...] = (),
                   line_tension: np.ndarray | None = None, fender_names: tuple[str, ...] = (),
                   fender_force: np.ndarray | None = None, fender_deflection: np.ndarray | None = None,
                   events: dict | None = None) -> xr.Dataset:
@@ -71,6 +76,8 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
         joint_force = np.zeros((len(time), n_joints, 6))
     if joint_motion is None:
         joint_motion = np.zeros((len(time), n_joints))
+    if joint_velocity is None:
+        joint_velocity = np.zeros((len(time), n_joints))
     n_fenders = len(fender_names)
     fender_force = np.zeros((len(time), n_fenders)) if fender_force is None else fender_force
     fender_deflection = np.zeros((len(time), n_fenders)) if fender_deflection is None else fender_deflection
@@ -104,10 +111,6 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                 "long_name": "fender deflection (compression from its uncompressed height)", "units": "m"}),
             "event_time": (("event",), np.asarray(events["event_time"], dtype=float), {
                 "long_name": "time of the event (contact, separation, taut, slack, break)", "units": "s"}),
-            "event_kind": (("event",), np.asarray(events["event_kind"], dtype=str), {
-                "long_name": "kind of event: contact, separation (fenders), taut, slack, break (hawsers)"}),
-            "event_object": (("event",), np.asarray(events["event_object"], dtype=str), {
-                "long_name": "name of the fender or hawser"}),
             "event_value": (("event",), np.asarray(events["event_value"], dtype=float), {
                 "long_name": "rate of the event function (contact, separation: rate of the gap; taut, slack: "
                              "elongation rate) or the tension at a break",
@@ -115,6 +118,9 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
             "joint_motion": (("time", "joint"), np.reshape(joint_motion, (len(time), n_joints)), {
                 "long_name": "free coordinate of the joint (hinge angle, prismatic displacement) from rest",
                 "units": "per joint: see the coordinate joint_motion_units (rad or m; 1 = no free coordinate)"}),
+            "joint_velocity": (("time", "joint"), np.reshape(joint_velocity, (len(time), n_joints)), {
+                "long_name": "rate of the joint's free coordinate (hinge angular velocity, prismatic velocity)",
+                "units": "per joint: joint_motion_units per second (rad/s or m/s; 1/s = no free coordinate)"}),
         },
         coords={
             "time": ("time", time, {"long_name": "time", "units": "s"}),
@@ -126,6 +132,10 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
             "line": ("line", np.array(list(line_names), dtype=str)),
             "end": ("end", ["fairlead", "anchor"]),
             "fender": ("fender", np.array(list(fender_names), dtype=str)),
+            "event_kind": ("event", np.asarray(events["event_kind"], dtype=str), {
+                "long_name": "kind of event: contact, separation (fenders), taut, slack, break (hawsers)"}),
+            "event_object": ("event", np.asarray(events["event_object"], dtype=str), {
+                "long_name": "name of the fender or hawser"}),
             "component": ("component", ["fx", "fy", "fz", "mx", "my", "mz"]),
             "joint_type": ("joint", np.array(list(joint_types), dtype=str)),
             "joint_motion_units": ("joint", np.array(list(joint_motion_units), dtype=str)),
