@@ -659,9 +659,29 @@ def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal, vf
             return rec, True
     if not tried:
         raise ValueError("no pole found for a radiation kernel entry")
-    era = list(tried)
-    # higher orders: poles by vector fitting of K_hat(w) (frequency domain), which follows the
-    # sharp, delayed resonances of the coupling kernels where ERA's poles of K(t) do not
+    # refinement (variable projection + IRLS) of the most promising ERA orders: the lowest ones
+    # within 4x the goal, then the best one and the largest one
+    near = [r for r in tried if r["score"] <= 4 * goal][:3]
+    candidates = near + sorted(tried, key=lambda r: r["score"])[:1] + tried[-1:]
+    seen = set()
+    for rec in candidates:
+        n_states = len(rec["pr"]) + 2 * len(rec["pc"])
+        if n_states in seen:
+            continue
+        seen.add(n_states)
+        pr, pc = target.varpro(rec["pr"], rec["pc"])
+        c = target.irls(pr, pc, target.solve(pr, pc), refs)
+        refined = dict(pr=pr, pc=pc, c=c, score=target.errors(pr, pc, c, refs).max())
+        tried.append(refined)
+        if refined["score"] <= goal and finish(refined, goal):
+            return refined, True
+    # last, higher orders with the poles of vector fitting of K_hat(w) (frequency domain), which
+    # follow the sharp, delayed resonances of coupling kernels where ERA's poles of K(t) do not
+    # (only for entries ERA's best fit leaves outside the tolerance: where ERA's poles suffice
+    # their fits are the easier ones to keep passive)
+    best = min(tried, key=lambda r: r["score"])
+    if finish(best, tolerance):
+        return best, True
     if vf is not None and vf_order > max_order:
         s, h = vf
         for n_pairs in _VF_PAIRS:
@@ -676,22 +696,6 @@ def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal, vf
             tried.append(rec)
             if rec["score"] <= goal and finish(rec, goal):
                 return rec, True
-    # refinement (variable projection + IRLS) of the most promising ERA orders: the lowest ones
-    # within 4x the goal, then the best one and the largest one
-    near = [r for r in era if r["score"] <= 4 * goal][:3]
-    candidates = near + sorted(era, key=lambda r: r["score"])[:1] + era[-1:]
-    seen = set()
-    for rec in candidates:
-        n_states = len(rec["pr"]) + 2 * len(rec["pc"])
-        if n_states in seen:
-            continue
-        seen.add(n_states)
-        pr, pc = target.varpro(rec["pr"], rec["pc"])
-        c = target.irls(pr, pc, target.solve(pr, pc), refs)
-        refined = dict(pr=pr, pc=pc, c=c, score=target.errors(pr, pc, c, refs).max())
-        tried.append(refined)
-        if refined["score"] <= goal and finish(refined, goal):
-            return refined, True
     best = min(tried, key=lambda r: r["score"])
     return best, finish(best, tolerance)
 
