@@ -148,6 +148,12 @@ CASE_ERRORS = {
     "hawser pretension above its breaking load": (lambda: with_connection(HAWSER.format(
         curve="{elongation: [0, 1], tension: [0, 1.0e6]}", extra=", pretension: 2.0e5, breaking_load: 1.0e5")),
         ["connections[0].pretension", "200000 N", "breaking load 100000 N"]),
+    "catenary longer than a line with no seabed can be": (lambda: with_connection(
+        "  - {type: catenary, name: c1, body: cuboid, fairlead: [22.5, 22.5, -5.0], anchor: [450.0, 450.0, -175.0], "
+        "length: 900.0, weight: 1060.0, stiffness: 6.0e8, seabed_contact: false}\n"),
+        ["connections[0].length", "213.35 m below the seabed", "seabed_contact: true"]),
+    "MoorDyn input file that does not exist": (lambda: quick_case_text() + "moordyn: {input_file: /nonexistent/mooring.dat}\n",
+                                               ["moordyn.input_file", "/nonexistent/mooring.dat", "does not exist"]),
     "hawser with a negative damping": (lambda: with_connection(HAWSER.format(
         curve="{elongation: [0, 1], tension: [0, 1.0e6]}", extra=", damping: -5.0")),
         ["connections[0].damping", "-5.0", "greater than or equal to 0"]),

@@ -43,6 +43,14 @@ def _kernel(db, cutoff=None):
     return probe[:n_lag], K[:n_lag]
 
 
+@pytest.fixture(scope="module", autouse=True)
+def no_fit_cache():
+    """The fits here are timed and compared: no disk cache (see test_fit_cache)."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("FLOTILLA_CACHE_DIR", "")
+        yield
+
+
 class Case:
     def __init__(self, db, **options):
         self.db = db
@@ -362,3 +370,20 @@ def test_vector_fitting_takes_over_where_era_orders_are_too_low():
     assert max(ss.errors[0, 0], ss.damping_errors[0, 0], ss.added_mass_errors[0, 0]) <= TOLERANCE
     era_only = fit_radiation(t, K, w, max_order=4, vector_fit_order=0)
     assert era_only.fallback[0, 0]
+
+
+def test_fit_cache(tmp_path, monkeypatch):
+    """A fit is stored under FLOTILLA_CACHE_DIR and read back (same realisation), and any
+    change of an option is another entry."""
+    t = np.arange(0.0, 40.0 + DT / 2, DT)
+    K = (np.exp(-0.3 * t) * np.cos(1.2 * t))[:, None, None] * np.array([[2.0]])
+    w = np.linspace(0.05, 4.0, 80)
+    monkeypatch.setenv("FLOTILLA_CACHE_DIR", str(tmp_path))
+    first = fit_radiation(t, K, w)
+    files = list((tmp_path / "state_space").glob("*.pkl"))
+    assert len(files) == 1
+    again = fit_radiation(t, K, w)
+    np.testing.assert_array_equal(again.state_c, first.state_c)
+    np.testing.assert_array_equal(again.state_diagonal, first.state_diagonal)
+    fit_radiation(t, K, w, tolerance=0.02)
+    assert len(list((tmp_path / "state_space").glob("*.pkl"))) == 2

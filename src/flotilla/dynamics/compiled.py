@@ -72,7 +72,8 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
     radiation = model.radiation
     has_convolution = bool(np.any(radiation.convolution_kernel))
     if has_convolution:
-        rows, cols, kernels = significant_kernel_entries(radiation.convolution_kernel, kernel_threshold)
+        rows, cols, kernels = significant_kernel_entries(radiation.convolution_kernel, kernel_threshold,
+                                                         reference=radiation.kernel)
     else:
         rows, cols, kernels = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 2))
     f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731

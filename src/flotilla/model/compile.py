@@ -368,6 +368,8 @@ def _catenaries(case: Case, names: list[str]) -> CatenaryLineModel:
             raise CaseFileError(f"connections[{i}].body", f"unknown body {c.body!r}; bodies are {names}",
                                 show_value=False)
         segments = tuple(LineSegment(s.length, s.weight, s.stiffness, s.load_at_top) for s in c.segment_list())
+        if not c.seabed_contact:
+            _check_clear_of_seabed(c, segments, case.environment.water_depth, f"connections[{i}]")
         lines.append(CatenaryLine(name=c.name, body=names.index(c.body),
                                   fairlead=tuple(np.array(c.fairlead) - cog[c.body]), anchor=tuple(c.anchor),
                                   segments=segments, seabed_z=c.seabed_z, seabed_contact=c.seabed_contact,
@@ -376,6 +378,30 @@ def _catenaries(case: Case, names: list[str]) -> CatenaryLineModel:
         return CatenaryLineModel.from_lines(lines, n_bodies=len(names))
     except ValueError as exc:
         raise CaseFileError("connections", f"catenary line: {exc}", show_value=False) from None
+
+
+def _check_clear_of_seabed(c: CatenaryConnection, segments, water_depth, field: str) -> None:
+    """A line without seabed contact must not hang below the seabed at rest (it would be longer
+    than the geometry allows, and the result silently wrong). Seabed: ``seabed_z`` or
+    ``-water_depth``; nothing to check in infinite depth without ``seabed_z``."""
+    from ..lines.catenary import LineError, solve_catenary
+    seabed = c.seabed_z if c.seabed_z is not None else (None if water_depth == "infinite" else -float(water_depth))
+    if seabed is None:
+        return
+    fairlead, anchor = np.array(c.fairlead, dtype=float), np.array(c.anchor, dtype=float)
+    try:
+        solution = solve_catenary(float(np.hypot(*(fairlead - anchor)[:2])), float(fairlead[2] - anchor[2]),
+                                  [s.length for s in segments], [s.weight for s in segments],
+                                  [s.stiffness for s in segments], joint_loads=[s.load_at_top for s in segments[:-1]],
+                                  seabed_contact=False, name=c.name)
+    except (LineError, ValueError):
+        return          # reported with its own message when the line model is built
+    lowest = anchor[2] + float(np.min(solution.profile(200).z))
+    if lowest < seabed - 1e-6 * max(1.0, abs(seabed)):
+        raise CaseFileError(f"{field}.length", f"at rest the line hangs down to z = {lowest:.2f} m, "
+                            f"{seabed - lowest:.2f} m below the seabed (z = {seabed:g} m): it is longer than a line "
+                            "with 'seabed_contact: false' can be; shorten it or set 'seabed_contact: true'",
+                            show_value=False)
 
 
 def _springs(case: Case, names: list[str]) -> SpringModel:

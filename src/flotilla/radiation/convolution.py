@@ -117,13 +117,20 @@ class ConvolutionMemory:
 # (n_e,) and ``kernels`` (n_e, n_lag + 1) with a zero sample appended; ``history`` is the ring
 # buffer (capacity, n) and ``count`` a one-element array holding the number of stored samples.
 
-def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3
+def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, reference: np.ndarray | None = None
                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rows, columns and padded kernels of the entries whose peak exceeds ``threshold`` times
-    ``sqrt(peak_kk peak_jj)`` (see ``retardation.significant_entries``)."""
+    """Rows, columns and padded kernels of the non-zero entries of ``kernel`` whose peak exceeds
+    ``threshold`` times ``sqrt(peak_kk peak_jj)`` of the full kernels ``reference`` (default:
+    ``kernel`` itself; see ``retardation.significant_entries``). Pass the full kernels when
+    ``kernel`` holds only the entries a state-space fit left over: their own diagonal may be
+    zero, which would otherwise drop every left-over coupling entry."""
     from .retardation import significant_entries
     peak = np.abs(kernel).max(axis=0)
-    mask = significant_entries(peak, threshold) if threshold > 0 else peak > 0
+    if threshold > 0:
+        scale_peak = peak if reference is None else np.abs(reference).max(axis=0)
+        mask = significant_entries(scale_peak, threshold) & (peak > 0)
+    else:
+        mask = peak > 0
     rows, cols = np.nonzero(mask)
     padded = np.zeros((len(rows), kernel.shape[0] + 1))
     padded[:, :-1] = kernel[:, rows, cols].T

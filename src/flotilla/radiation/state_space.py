@@ -1092,7 +1092,7 @@ def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite
                 raise ValueError("kernel too short for a state-space fit")
             rec, ok = _fit_target(target, refs, _era(h, rows), dt_s, tolerance, max_order,
                                   headroom * tolerance, (-1j * omega_vf, transform_vf @ sym),
-                                  vector_fit_order)
+                                  vector_fit_order if _coupling_rank(k, j) < 2 else 0)
             for (a, b) in members:
                 errors[a, b], damping_errors[a, b], added_mass_errors[a, b] = rec["errors"][0]
             if not ok:
@@ -1134,16 +1134,24 @@ def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite
                 break
             passivity_enforced = True
             _update_allowance(blocks, scale)
-            keep = []
+            beyond = []
             for b in blocks:
                 e = b["target"].errors(b["pr"], b["pc"], b["c"], b["refs"], full=True)[0]
                 log.debug("after passivity enforcement %s: errors %s (before %s)",
                           b["members"][0], np.round(e, 4), np.round(b["errors"][0], 4))
                 for (a, c_) in b["members"]:
                     errors[a, c_], damping_errors[a, c_], added_mass_errors[a, c_] = e
-                if e.max() <= limit:
-                    keep.append(b)
-                else:
+                if e.max() > limit:
+                    beyond.append(b)
+            # the couplings between bodies go first, then those within a body, then the
+            # diagonal entries: the enforcement is redone without the first class that fails
+            # (a body's own block is the one most likely to be passive on its own)
+            rank = lambda b: _coupling_rank(*b["members"][0])  # noqa: E731
+            worst = max((rank(b) for b in beyond), default=-1)
+            dropped_now = {id(b) for b in beyond if rank(b) == worst}
+            keep = [b for b in blocks if id(b) not in dropped_now]
+            for b in blocks:
+                if id(b) in dropped_now:
                     for (a, c_) in b["members"]:
                         fallback[a, c_] = True
             keep = prune(keep)
@@ -1182,6 +1190,11 @@ def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite
                      passivity_enforced=passivity_enforced)
     _report(system, _time.perf_counter() - started)
     return system
+
+
+def _coupling_rank(k: int, j: int) -> int:
+    """2 for an entry between two bodies, 1 within a body off the diagonal, 0 on the diagonal."""
+    return 2 if k // 6 != j // 6 else int(k != j)
 
 
 def _assemble(blocks, n, errors, damping_errors, added_mass_errors, fallback, dropped, asymmetry,
