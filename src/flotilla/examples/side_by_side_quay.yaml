@@ -21,18 +21,18 @@ bodies:
     geometry: {box: {length: 80.0, beam: 20.0, draft: 15.0}}
   - name: barge1
     mass: 6.15e6                           # rho V: 60 x 20 x 5 m
-    center_of_gravity: [0.0, 15.0, 0.5]    # 5 m gap to the caisson face at y = 10
+    center_of_gravity: [0.0, 25.0, 0.5]    # side at y = 15: 5 m gap to the caisson face at y = 10
     radii_of_gyration: [7.0, 17.5, 18.0]
     geometry: {box: {length: 60.0, beam: 20.0, draft: 5.0}}
   - name: barge2
     mass: 6.15e6
-    center_of_gravity: [0.0, 40.0, 0.5]    # 5 m gap between the barges
+    center_of_gravity: [0.0, 50.0, 0.5]    # sides at y = 40 and 60: 5 m gap between the barges
     radii_of_gyration: [7.0, 17.5, 18.0]
     geometry: {box: {length: 60.0, beam: 20.0, draft: 5.0}}
 connections:
-  - {type: spring, name: quay_fore, body: barge1, point: [25.0, 5.0, 2.0], to_body: caisson, to_point: [25.0, 10.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
-  - {type: spring, name: quay_aft, body: barge1, point: [-25.0, 5.0, 2.0], to_body: caisson, to_point: [-25.0, 10.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
-  - {type: spring, name: breast_fore, body: barge2, point: [25.0, 30.0, 2.0], to_body: barge1, to_point: [25.0, 25.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
-  - {type: spring, name: breast_aft, body: barge2, point: [-25.0, 30.0, 2.0], to_body: barge1, to_point: [-25.0, 25.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
+  - {type: spring, name: quay_fore, body: barge1, point: [25.0, 15.0, 2.0], to_body: caisson, to_point: [25.0, 10.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
+  - {type: spring, name: quay_aft, body: barge1, point: [-25.0, 15.0, 2.0], to_body: caisson, to_point: [-25.0, 10.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
+  - {type: spring, name: breast_fore, body: barge2, point: [25.0, 40.0, 2.0], to_body: barge1, to_point: [25.0, 35.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
+  - {type: spring, name: breast_aft, body: barge2, point: [-25.0, 40.0, 2.0], to_body: barge1, to_point: [-25.0, 35.0, 2.0], stiffness: 2.0e5, pretension: 2.0e5}
 waves: {type: regular, amplitude: 0.5, period: 8.0, direction: 270.0}
 simulation: {duration: 600.0, output_interval: 0.5, ramp_duration: 60.0}

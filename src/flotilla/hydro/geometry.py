@@ -136,6 +136,35 @@ class BodyGeometry:
         }
 
 
+def footprint(geometry: BodyGeometry) -> tuple[float, float, float, float] | None:
+    """Horizontal bounding box ``(x_min, x_max, y_min, y_max)`` [m] of a box or a cylinder at
+    rest, global frame (None for a mesh: its extent is only known once it is read)."""
+    p, (x, y) = geometry.parameters, geometry.center
+    if geometry.kind == "box":
+        return x - p["length"] / 2, x + p["length"] / 2, y - p["beam"] / 2, y + p["beam"] / 2
+    if geometry.kind == "cylinder":
+        return x - p["radius"], x + p["radius"], y - p["radius"], y + p["radius"]
+    return None
+
+
+def overlapping_bodies(geometries: list[BodyGeometry]) -> tuple[int, int, float] | None:
+    """The first pair (i, j) of boxes/cylinders whose hulls overlap at rest and the overlap's
+    smaller horizontal width [m], or None. Both hulls reach the water line, so overlapping
+    footprints mean intersecting hulls (a cylinder is judged by its bounding square, so two
+    cylinders side by side may be flagged up to (1 - 1/sqrt 2) of a radius early)."""
+    boxes = [footprint(g) for g in geometries]
+    for i in range(len(boxes)):
+        for j in range(i):
+            a, b = boxes[i], boxes[j]
+            if a is None or b is None:
+                continue
+            dx = min(a[1], b[1]) - max(a[0], b[0])
+            dy = min(a[3], b[3]) - max(a[2], b[2])
+            if dx > 1e-9 and dy > 1e-9:
+                return i, j, min(dx, dy)
+    return None
+
+
 def _positive(value, where: str, what: str) -> float:
     try:
         number = float(value)

@@ -106,6 +106,16 @@ def load_hydrodynamics(loaded: LoadedCase, *, progress: bool = True) -> HydroDat
         geometries.append(BodyGeometry(name=body.name, kind=body.geometry.kind, parameters=values,
                                        center=tuple(center),
                                        rotation_center=tuple(body.center_of_gravity)))
+    from ..hydro.geometry import overlapping_bodies
+    overlap = overlapping_bodies(geometries)
+    if overlap is not None:
+        i, j, width = overlap
+        index = {b.name: k for k, b in enumerate(case.bodies)}
+        a, b = geometries[i].name, geometries[j].name
+        raise CaseFileError(f"bodies[{index[a]}].center_of_gravity",
+                            f"the hull of body {a!r} overlaps the hull of body {b!r} by {width:.3g} m at rest "
+                            "(geometry centres and sizes); move it clear (the BEM of intersecting hulls is "
+                            "meaningless)", show_value=False)
     omega = np.linspace(bem.frequencies.start, bem.frequencies.stop, bem.frequencies.count)
     cache = loaded.resolve(bem.cache_directory) if bem.cache_directory else None
     return compute_database(geometries, omega, np.radians(bem.directions), env.depth,
