@@ -21,6 +21,7 @@ from numba import njit
 from ..constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_reactions, joint_terms,
                                          rotate_quaternion, split_norms_kernel)
 from .contacts import accumulate_contacts, contact_arrays
+from .dense_solve import lu_factor, lu_solve, schur_solve
 from ..forces.damping import accumulate_damping
 from ..forces.excitation_grid import evaluate_grid, synthesise
 from ..forces.hydrostatic import accumulate_hydrostatic
@@ -45,10 +46,27 @@ ModelArrays = namedtuple("ModelArrays", [
     "line_tolerance", "line_max_iterations",
     "joints",
     "contacts",
+    "work",
 ])
 """Flat arrays of a compiled model (see :func:`pack_model` for shapes and units). ``contacts``
 (``dynamics.contacts.ContactArrays``) also carries the run's event state (broken lines, sides,
-the event log), mutable and fresh from each :func:`pack_model`."""
+the event log), mutable and fresh from each :func:`pack_model`; ``work`` (:data:`Workspace`)
+the scratch arrays of the kernels, also fresh from each :func:`pack_model`."""
+
+Workspace = namedtuple("Workspace", [
+    "position", "rotation", "velocity", "forces", "mu", "tensions", "line_tension", "excitation", "applied",
+    "acceleration", "inertia_global", "matrix", "right", "solution", "J", "Q", "phi", "multipliers", "X", "S",
+    "no_step", "no_cache",
+])
+"""Scratch arrays of :func:`rhs_kernel` and :func:`breakdown_kernel`, allocated once per run
+(:func:`new_workspace`) so that a right-hand side allocates nothing. B bodies, n = 6B, m joint
+rows: position (B, 3), rotation (B, 3, 3), velocity (B, 6), forces (B, 6, N_SOURCES), mu (n,),
+tensions (n_springs,), line_tension (n_lines, 2), excitation, applied, acceleration (n,),
+inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; right, solution
+(n + m,); J (m, n), Q, phi, multipliers (m,); X (m, n), S (m, m) of the Schur complement
+(``dense_solve.schur_solve``); no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
+``cache`` arguments of a direct convolution (never written). A kernel's results never stay in
+it: each call overwrites what it uses, so the kernels may share one."""
 
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
 
@@ -97,7 +115,20 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
         **dict(zip(LINE_FIELDS, model.catenaries.kernel_arguments())),
         joints=joint_arrays(model.joints),
         contacts=contact_arrays(model),
+        work=new_workspace(model.n_bodies, springs.count, model.catenaries.count, model.joints.n_rows),
     )
+
+
+def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int) -> Workspace:
+    """A :data:`Workspace` for ``n_bodies`` bodies, springs, catenary lines and joint rows."""
+    b, n, m = n_bodies, 6 * n_bodies, joint_rows
+    return Workspace(
+        position=np.zeros((b, 3)), rotation=np.zeros((b, 3, 3)), velocity=np.zeros((b, 6)),
+        forces=np.zeros((b, 6, N_SOURCES)), mu=np.zeros(n), tensions=np.zeros(n_springs),
+        line_tension=np.zeros((n_lines, 2)), excitation=np.zeros(n), applied=np.zeros(n), acceleration=np.zeros(n),
+        inertia_global=np.zeros((b, 3, 3)), matrix=np.zeros((n, n)), right=np.zeros(n + m), solution=np.zeros(n + m),
+        J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((m, n)),
+        S=np.zeros((m, m)), no_step=np.zeros(3), no_cache=np.zeros((4, n)))
 
 
 LINE_FIELDS = ("line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
@@ -150,6 +181,13 @@ def smooth_ramp_scalar(t, duration):
     return 0.5 * (1.0 - np.cos(np.pi * t / duration))
 
 
+# The kernels that take the whole ModelArrays ``m`` and run at every right-hand side read all
+# the fields they need *at the top, before any call, branch or loop*: a field of ``m`` read
+# after a call (which may raise, so it ends a basic block), in an ``if`` or in a loop defeats
+# numba's reference-count pruning, which then counts every array of ``m`` (about 120) at the
+# function's entry and exit: about 1.5 us per call, more than the whole 6-DOF right-hand side
+# (measured with benchmarks/profile_rhs.py).
+
 @njit(cache=True)
 def _kinematics(m, y, position, rotation, velocity):
     b_count = m.n_bodies
@@ -168,106 +206,196 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
 
     step_cache = [use, t0, h]: when use > 0 the convolution's stored-history part comes from
     ``cache`` (4, n), filled once for the step [t0, t0 + h] (radiation.convolution)."""
+    # every field first (see above)
+    jt, contacts, excitation = m.joints, m.contacts, m.work.excitation
+    hs = (m.hs_stiffness, m.hs_static, m.hs_rest_height)
+    ex = (m.excitation_values, m.excitation_derivatives, m.excitation_time_step, m.ramp_duration, m.has_excitation)
+    springs = (m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b, m.spring_stiffness,
+               m.spring_relaxation_length, m.spring_tension_only)
+    damping = (m.damping_linear, m.damping_quadratic)
+    lines = (m.line_body, m.line_fairlead, m.line_anchor_body, m.line_anchor, m.line_segment_start, m.line_length,
+             m.line_weight, m.line_stiffness, m.line_joint_load, m.line_on_seabed, m.line_friction,
+             m.line_max_strain, m.line_tolerance, m.line_max_iterations)
+    convolution = (m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, m.has_convolution)
+    connections = forces[:, :, 3]
     forces[:] = 0.0
-    accumulate_hydrostatic(m.hs_stiffness, m.hs_static, m.hs_rest_height, position, rotation, forces[:, :, 0])
-    if m.has_excitation:
-        excitation = np.empty(6 * m.n_bodies)
-        evaluate_grid(m.excitation_values, m.excitation_derivatives, m.excitation_time_step, t, excitation)
-        ramp = smooth_ramp_scalar(t, m.ramp_duration)
-        for b in range(m.n_bodies):
-            for i in range(6):
-                forces[b, i, 2] = ramp * excitation[6 * b + i]
-    accumulate_springs(m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b,
-                       m.spring_stiffness, m.spring_relaxation_length, m.spring_tension_only,
-                       position, rotation, forces[:, :, 3], tensions)
-    accumulate_joint_actuators(m.joints, position, rotation, velocity, forces[:, :, 3])
-    accumulate_contacts(m.contacts, position, rotation, velocity, forces[:, :, 3])
-    accumulate_damping(m.damping_linear, m.damping_quadratic, velocity, forces[:, :, 4])
-    if m.line_length.shape[0] > 0:
-        failed, status = accumulate_catenary(
-            m.line_body, m.line_fairlead, m.line_anchor_body, m.line_anchor, m.line_segment_start, m.line_length,
-            m.line_weight, m.line_stiffness, m.line_joint_load, m.line_on_seabed, m.line_friction,
-            m.line_max_strain, m.line_tolerance, m.line_max_iterations, position, rotation, forces[:, :, 3],
-            line_tension[:, 0], line_tension[:, 1], line_warm)
-        if failed >= 0 and line_error[0] < 0:
-            line_error[0] = failed
-            line_error[1] = status
-    if m.has_convolution:
-        nu = velocity.ravel()
-        if step_cache[0] > 0.0:
-            memory_integral_cached(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
-                                   step_cache[1], step_cache[2], cache, t, nu, mu)
-        else:
-            memory_integral_kernel(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step,
-                                   history, count, t, nu, mu)
-    else:
+    accumulate_hydrostatic(hs[0], hs[1], hs[2], position, rotation, forces[:, :, 0])
+    _excitation_source(ex[0], ex[1], ex[2], ex[3], ex[4], t, excitation, forces[:, :, 2])
+    accumulate_springs(springs[0], springs[1], springs[2], springs[3], springs[4], springs[5], springs[6],
+                       position, rotation, connections, tensions)
+    if jt.kind.shape[0] > 0:
+        accumulate_joint_actuators(jt, position, rotation, velocity, connections)
+    if contacts.sides.shape[0] > 0:
+        accumulate_contacts(contacts, position, rotation, velocity, connections)
+    accumulate_damping(damping[0], damping[1], velocity, forces[:, :, 4])
+    _catenary_source(lines, position, rotation, connections, line_tension, line_warm, line_error)
+    _memory_source(convolution, history, count, step_cache, cache, t, velocity, mu)
+
+
+@njit(cache=True)
+def _excitation_source(values, derivatives, time_step, ramp_duration, has_excitation, t, excitation, out):
+    """The ramped wave excitation at t into out (B, 6) [N, N m] (``forces.excitation_grid``);
+    excitation (6B,) is a work array."""
+    if not has_excitation:
+        return
+    evaluate_grid(values, derivatives, time_step, t, excitation)
+    ramp = smooth_ramp_scalar(t, ramp_duration)
+    for b in range(out.shape[0]):
+        for i in range(6):
+            out[b, i] = ramp * excitation[6 * b + i]
+
+
+@njit(cache=True)
+def _catenary_source(lines, position, rotation, out, line_tension, line_warm, line_error):
+    """The quasi-static catenary lines' forces added to out (B, 6) (``lines.catenary_force``),
+    their fairlead and anchor tensions into line_tension (n_lines, 2); the first line that
+    cannot be solved into line_error [line, status]. lines: the ``line_*`` arrays of
+    :data:`ModelArrays` in their order."""
+    (body, fairlead, anchor_body, anchor, segment_start, length, weight, stiffness, joint_load, on_seabed,
+     friction, max_strain, tolerance, max_iterations) = lines
+    if length.shape[0] == 0:
+        return
+    failed, status = accumulate_catenary(
+        body, fairlead, anchor_body, anchor, segment_start, length, weight, stiffness, joint_load, on_seabed,
+        friction, max_strain, tolerance, max_iterations, position, rotation, out, line_tension[:, 0],
+        line_tension[:, 1], line_warm)
+    if failed >= 0 and line_error[0] < 0:
+        line_error[0] = failed
+        line_error[1] = status
+
+
+@njit(cache=True)
+def _memory_source(convolution, history, count, step_cache, cache, t, velocity, mu):
+    """The convolution's memory force mu (6B,) [N, N m] at t (zero without convolved entries);
+    from the step's history cache when step_cache[0] > 0 (``radiation.convolution``).
+    convolution: (conv_rows, conv_cols, conv_kernels, conv_time_step, has_convolution)."""
+    rows, cols, kernels, time_step, has_convolution = convolution
+    if not has_convolution:
         mu[:] = 0.0
+        return
+    nu = velocity.ravel()
+    if step_cache[0] > 0.0:
+        memory_integral_cached(rows, cols, kernels, time_step, history, count, step_cache[1], step_cache[2], cache,
+                               t, nu, mu)
+    else:
+        memory_integral_kernel(rows, cols, kernels, time_step, history, count, t, nu, mu)
 
 
 @njit(cache=True)
-def _state_space_output(m, y, mu):
-    """mu += C z for the state-space radiation states z = y[13 B:]."""
-    offset = 13 * m.n_bodies
-    for s in range(m.ss_c.shape[0]):
-        mu[m.ss_output[s]] += m.ss_c[s] * y[offset + s]
+def _state_space_output(ss_output, ss_c, y, offset, mu):
+    """mu += C z for the state-space radiation states z = y[offset:] (offset = 13 B)."""
+    for s in range(ss_c.shape[0]):
+        mu[ss_output[s]] += ss_c[s] * y[offset + s]
 
 
 @njit(cache=True)
-def mass_matrix_kernel(m, rotation, matrix, inertia_global):
+def mass_matrix_kernel(added_mass, mass, inertia_cog, rotation, matrix, inertia_global):
     """``M_rb(S) + A_inf`` (6B, 6B) into matrix (``EquationsOfMotion.mass_matrix``) and the
-    inertia tensors about the CoGs in global axes ``S I S^T`` into inertia_global (B, 3, 3)."""
-    matrix[:] = m.added_mass
-    for b in range(m.n_bodies):
+    inertia tensors about the CoGs in global axes ``S I S^T`` into inertia_global (B, 3, 3);
+    added_mass A_inf (6B, 6B), mass (B,) [kg], inertia_cog (B, 3, 3) [kg m^2] in body axes.
+    Element loops, not ``matrix[:] = added_mass``: numba's array assignment cannot rule out
+    overlap and costs over a microsecond here."""
+    for i in range(added_mass.shape[0]):
+        for j in range(added_mass.shape[1]):
+            matrix[i, j] = added_mass[i, j]
+    for b in range(mass.shape[0]):
         S = rotation[b]
+        inertia = inertia_cog[b]
         ig = inertia_global[b]
-        ig[:] = S @ m.inertia[b] @ S.T
+        for k in range(3):
+            for l in range(3):
+                acc = 0.0
+                for p in range(3):
+                    acc += S[k, p] * (inertia[p, 0] * S[l, 0] + inertia[p, 1] * S[l, 1] + inertia[p, 2] * S[l, 2])
+                ig[k, l] = acc
         i = 6 * b
         for k in range(3):
-            matrix[i + k, i + k] += m.mass[b]
+            matrix[i + k, i + k] += mass[b]
             for l in range(3):
                 matrix[i + 3 + k, i + 3 + l] += ig[k, l]
+
+
+@njit(cache=True)
+def _inertial_right_side(velocity, applied, mu, inertia_global, right):
+    """``applied - mu`` plus the gyroscopic moments ``-omega x (S I S^T) omega`` into the first
+    6B entries of right [N, N m]."""
+    for b in range(velocity.shape[0]):
+        o = velocity[b, 3:6]
+        ig = inertia_global[b]
+        lw0 = ig[0, 0] * o[0] + ig[0, 1] * o[1] + ig[0, 2] * o[2]
+        lw1 = ig[1, 0] * o[0] + ig[1, 1] * o[1] + ig[1, 2] * o[2]
+        lw2 = ig[2, 0] * o[0] + ig[2, 1] * o[1] + ig[2, 2] * o[2]
+        i = 6 * b
+        for k in range(6):
+            right[i + k] = applied[i + k] - mu[i + k]
+        right[i + 3] += -(o[1] * lw2 - o[2] * lw1)
+        right[i + 4] += -(o[2] * lw0 - o[0] * lw2)
+        right[i + 5] += -(o[0] * lw1 - o[1] * lw0)
+
+
+@njit(cache=True)
+def _constraint_right_side(jt, position, rotation, velocity, J, Q, phi, right):
+    """The joints' rows of the augmented system: J (m, n) into J and ``Q - 2 alpha J nu -
+    beta^2 phi`` into right[6B:] (Baumgarte's stabilisation, ``EquationsOfMotion._constrained``);
+    Q, phi (m,) work arrays."""
+    n = J.shape[1]
+    joint_terms(jt, position, rotation, velocity, J, Q, phi)
+    nu = velocity.ravel()
+    for r in range(J.shape[0]):
+        rate = 0.0
+        for k in range(n):
+            rate += J[r, k] * nu[k]
+        right[n + r] = Q[r] - 2.0 * jt.alpha * rate - jt.beta ** 2 * phi[r]
+
+
+@njit(cache=True)
+def _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, solution):
+    """``numpy.linalg.solve`` of the augmented system ``[M -J^T; J 0] solution = right`` (LU with
+    pivoting, when the unpivoted factor of :func:`_accelerations` meets a pivot that is not
+    positive); the arguments of :func:`mass_matrix_kernel`."""
+    n = added_mass.shape[0]
+    rows = J.shape[0]
+    system = np.zeros((n + rows, n + rows))
+    mass_matrix_kernel(added_mass, mass, inertia, rotation, system[:n, :n], inertia_global)
+    for r in range(rows):
+        for k in range(n):
+            system[n + r, k] = J[r, k]
+            system[k, n + r] = -J[r, k]
+    result = np.linalg.solve(system, right)
+    for k in range(n + rows):
+        solution[k] = result[k]
 
 
 @njit(cache=True)
 def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers):
     """Solve (M_rb(S) + A_inf) nu' = applied + gyroscopic - mu; applied (n,). With joints the
     augmented system of ``EquationsOfMotion._constrained`` (Baumgarte's stabilisation), with the
-    constraint Jacobian into J (m, n) and the multipliers lambda into multipliers (m,)."""
-    b_count = m.n_bodies
-    n = 6 * b_count
+    constraint Jacobian into J (m, n) and the multipliers lambda into multipliers (m,).
+    ``M`` is factored in place by LU (``dense_solve``), the joints by the Schur complement;
+    ``numpy.linalg.solve`` only if a pivot is not positive."""
+    w, jt, added_mass, mass, inertia = m.work, m.joints, m.added_mass, m.mass, m.inertia
+    matrix, right, solution, inertia_global, Q, phi, X, S = w.matrix, w.right, w.solution, w.inertia_global, w.Q, \
+        w.phi, w.X, w.S
+    n = 6 * m.n_bodies
     rows = multipliers.shape[0]
-    system = np.zeros((n + rows, n + rows))
-    right = np.empty(n + rows)
-    matrix = system[:n, :n]
-    inertia_global = np.empty((b_count, 3, 3))
-    mass_matrix_kernel(m, rotation, matrix, inertia_global)
-    for b in range(b_count):
-        o = velocity[b, 3:6]
-        lw = inertia_global[b] @ o
-        i = 6 * b
-        gyro = (-(o[1] * lw[2] - o[2] * lw[1]), -(o[2] * lw[0] - o[0] * lw[2]), -(o[0] * lw[1] - o[1] * lw[0]))
-        for k in range(6):
-            right[i + k] = applied[i + k] - mu[i + k]
-        for k in range(3):
-            right[i + 3 + k] += gyro[k]
-    if rows == 0:
-        acceleration[:] = np.linalg.solve(matrix, right)
-        return
-    jt = m.joints
-    Q = np.empty(rows)
-    phi = np.empty(rows)
-    joint_terms(jt, position, rotation, velocity, J, Q, phi)
-    nu = velocity.ravel()
-    for r in range(rows):
-        rate = 0.0
+    mass_matrix_kernel(added_mass, mass, inertia, rotation, matrix, inertia_global)
+    _inertial_right_side(velocity, applied, mu, inertia_global, right)
+    if rows > 0:
+        _constraint_right_side(jt, position, rotation, velocity, J, Q, phi, right)
+    solved = lu_factor(matrix)
+    if solved and rows == 0:
         for k in range(n):
-            system[n + r, k] = J[r, k]
-            system[k, n + r] = -J[r, k]
-            rate += J[r, k] * nu[k]
-        right[n + r] = Q[r] - 2.0 * jt.alpha * rate - jt.beta ** 2 * phi[r]
-    solution = np.linalg.solve(system, right)
-    acceleration[:] = solution[:n]
-    multipliers[:] = solution[n:]
+            acceleration[k] = right[k]
+        lu_solve(matrix, acceleration)
+        return
+    if solved:
+        solved = schur_solve(matrix, J, right, X, S, solution)
+    if not solved:
+        _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, solution)
+    for k in range(n):
+        acceleration[k] = solution[k]
+    for r in range(rows):
+        multipliers[r] = solution[n + r]
 
 
 @njit(cache=True)
@@ -333,7 +461,7 @@ def project_model(m, y, before):
     for b in range(b_count):
         quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation[b])
     weight = np.empty((6 * b_count, 6 * b_count))
-    mass_matrix_kernel(m, rotation, weight, np.empty((b_count, 3, 3)))
+    mass_matrix_kernel(m.added_mass, m.mass, m.inertia, rotation, weight, np.empty((b_count, 3, 3)))
     project_kernel(m.joints, b_count, y, weight, before)
 
 
@@ -350,25 +478,20 @@ def rhs_kernel(t, y, m, history, count, user, dy, step_cache, cache, line_warm, 
     ``line_error`` [line, status] records the first line that could not be solved (-1: none)."""
     b_count = m.n_bodies
     n = 6 * b_count
-    position = np.empty((b_count, 3))
-    rotation = np.empty((b_count, 3, 3))
-    velocity = np.empty((b_count, 6))
-    forces = np.empty((b_count, 6, N_SOURCES))
-    mu = np.empty(n)
-    tensions = np.empty(m.spring_stiffness.shape[0])
+    w = m.work
+    position, rotation, velocity, forces, mu = w.position, w.rotation, w.velocity, w.forces, w.mu
+    tensions, line_tension, applied, acceleration, J, multipliers = (w.tensions, w.line_tension, w.applied,
+                                                                     w.acceleration, w.J, w.multipliers)
+    ss = (m.ss_diagonal, m.ss_partner, m.ss_coupling, m.ss_input, m.ss_gain, m.ss_output, m.ss_c)
     _kinematics(m, y, position, rotation, velocity)
-    line_tension = np.empty((m.line_length.shape[0], 2))
     _sources(m, t, position, rotation, velocity, history, count, step_cache, cache, forces, mu, tensions,
              line_warm, line_error, line_tension)
-    _state_space_output(m, y, mu)
-    applied = np.empty(n)
+    _state_space_output(ss[5], ss[6], y, 13 * b_count, mu)
     for b in range(b_count):
         for i in range(6):
             applied[6 * b + i] = (forces[b, i, 0] + forces[b, i, 2] + forces[b, i, 3] + forces[b, i, 4]
                                   + user[b, i])
-    acceleration = np.empty(n)
-    rows = m.joints.offsets[-1]
-    _accelerations(m, position, rotation, velocity, applied, mu, acceleration, np.empty((rows, n)), np.empty(rows))
+    _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers)
     for b in range(b_count):
         for i in range(3):
             dy[3 * b + i] = velocity[b, i]
@@ -381,10 +504,17 @@ def rhs_kernel(t, y, m, history, count, user, dy, step_cache, cache, line_warm, 
         dy[j + 3] = 0.5 * (q[0] * o[2] + o[0] * q[2] - o[1] * q[1])
     for k in range(n):
         dy[7 * b_count + k] = acceleration[k]
+    _state_space_derivative(ss[0], ss[1], ss[2], ss[3], ss[4], y, b_count, dy)
+
+
+@njit(cache=True)
+def _state_space_derivative(diagonal, partner, coupling, state_input, gain, y, b_count, dy):
+    """z_s' = diagonal_s z_s + coupling_s z_partner(s) + gain_s nu_input(s) into dy[13 B:] for
+    the state-space radiation states z = y[13 B:] (``_state_space_arrays``)."""
     offset = 13 * b_count
-    for s in range(m.ss_c.shape[0]):
-        dy[offset + s] = (m.ss_diagonal[s] * y[offset + s] + m.ss_coupling[s] * y[offset + m.ss_partner[s]]
-                          + m.ss_gain[s] * y[7 * b_count + m.ss_input[s]])
+    for s in range(diagonal.shape[0]):
+        dy[offset + s] = (diagonal[s] * y[offset + s] + coupling[s] * y[offset + partner[s]]
+                          + gain[s] * y[7 * b_count + state_input[s]])
 
 
 @njit(cache=True)
@@ -395,26 +525,24 @@ def breakdown_kernel(t, y, m, history, count, user, forces, tensions, line_warm,
     radiation source is ``-A_inf nu' - mu``."""
     b_count = m.n_bodies
     n = 6 * b_count
-    position = np.empty((b_count, 3))
-    rotation = np.empty((b_count, 3, 3))
-    velocity = np.empty((b_count, 6))
-    mu = np.empty(n)
+    w, jt, added_mass, ss_output, ss_c = m.work, m.joints, m.added_mass, m.ss_output, m.ss_c
+    position, rotation, velocity, mu, applied, acceleration = w.position, w.rotation, w.velocity, w.mu, w.applied, \
+        w.acceleration
+    no_step, no_cache, J, multipliers = w.no_step, w.no_cache, w.J, w.multipliers
     _kinematics(m, y, position, rotation, velocity)
-    _sources(m, t, position, rotation, velocity, history, count, np.zeros(3), np.zeros((4, n)), forces, mu, tensions,
+    _sources(m, t, position, rotation, velocity, history, count, no_step, no_cache, forces, mu, tensions,
              line_warm, line_error, line_tension)
-    _state_space_output(m, y, mu)
-    applied = np.empty(n)
+    _state_space_output(ss_output, ss_c, y, 13 * b_count, mu)
     for b in range(b_count):
         for i in range(6):
             forces[b, i, 5] = user[b, i]
             applied[6 * b + i] = forces[b, i, 0] + forces[b, i, 2] + forces[b, i, 3] + forces[b, i, 4] + user[b, i]
-    acceleration = np.empty(n)
-    rows = m.joints.offsets[-1]
-    J = np.empty((rows, n))
-    multipliers = np.empty(rows)
     _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers)
-    joint_reactions(m.joints, rotation, J, multipliers, reactions)
-    radiation = -(m.added_mass @ acceleration) - mu
+    joint_reactions(jt, rotation, J, multipliers, reactions)
     for b in range(b_count):
         for i in range(6):
-            forces[b, i, 1] = radiation[6 * b + i]
+            k = 6 * b + i
+            acc = 0.0
+            for j in range(n):
+                acc += added_mass[k, j] * acceleration[j]
+            forces[b, i, 1] = -acc - mu[k]

@@ -34,8 +34,9 @@ MAX_TILT = np.radians(60.0)
 def _check(m, y, bad_body):
     """0 if the state is sound, else NOT_FINITE / CAPSIZED with the body in bad_body[0]."""
     b_count = m.n_bodies
-    rotation = np.empty((3, 3))
+    hs_active, rotations = m.hs_active, m.work.rotation      # fields of m before any loop (dynamics.compiled)
     for b in range(b_count):
+        rotation = rotations[b]
         for i in range(3):
             if not np.isfinite(y[3 * b + i]):
                 bad_body[0] = b
@@ -44,7 +45,7 @@ def _check(m, y, bad_body):
             if not np.isfinite(y[7 * b_count + 6 * b + i]):
                 bad_body[0] = b
                 return NOT_FINITE
-        if m.hs_active[b]:
+        if hs_active[b]:
             quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation)
             pitch = np.arcsin(min(1.0, max(-1.0, -rotation[2, 0])))
             roll = np.arctan2(rotation[2, 1], rotation[2, 2])
@@ -99,6 +100,7 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
     h = clock[1]
     previous_rejected = False
     vel = slice(7 * b_count, 13 * b_count)
+    has_events = m.contacts.sides.shape[0] > 0      # hawsers or fenders (a call with m costs ~1.5 us)
     bad_body[0] = -1
     while t < t_end - 1e-12 * max(1.0, abs(t_end)):
         if t >= t_stop:
@@ -188,8 +190,9 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
         for i in range(n):
             k[s, i] = f_new[i]
         # contact, slack and break events: the step ends at the first one (dynamics.event_location)
-        t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
-                              cache, line_warm, line_error, counters)
+        if has_events:
+            t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
+                                  cache, line_warm, line_error, counters)
         if m.has_convolution:
             append_history_kernel(m.conv_time_step, history, count, t, y[vel], f[vel], t_new,
                                   y_new[vel], f_new[vel])
@@ -208,7 +211,8 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
                              forces_out[j_out], tensions_out[j_out], line_warm, line_error, lines_out[j_out],
                              reactions_out[j_out])
             counters[3] += 1
-        fire_events(m, t_new, y_new, f_new, history, count, user, line_warm, line_error, counters)
+        if has_events:
+            fire_events(m, t_new, y_new, f_new, history, count, user, line_warm, line_error, counters)
         for i in range(n):
             y[i] = y_new[i]
             f[i] = f_new[i]

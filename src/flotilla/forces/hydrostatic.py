@@ -62,23 +62,23 @@ def accumulate_hydrostatic(stiffness, static_force, rest_height, position, rotat
     ``conventions.euler_from_rotation_matrix`` (no gimbal-lock branch: a floating body near
     pitch +-90 deg has left the range of linear hydrostatics long before).
     """
-    displacement = np.zeros(6)
-    local = np.zeros(6)
     for b in range(rest_height.shape[0]):
         S = rotation[b]
         pitch = np.arcsin(min(1.0, max(-1.0, -S[2, 0])))
         roll = np.arctan2(S[2, 1], S[2, 2])
         yaw = np.arctan2(S[1, 0], S[0, 0])
-        displacement[2] = position[b, 2] - rest_height[b]
-        displacement[3] = roll
-        displacement[4] = pitch
-        for i in range(6):
-            acc = static_force[b, i]
-            for j in range(2, 5):
-                acc -= stiffness[b, i, j] * displacement[j]
-            local[i] = acc
+        heave = position[b, 2] - rest_height[b]
         c, s = np.cos(yaw), np.sin(yaw)
         for k in (0, 3):
-            out[b, k] += c * local[k] - s * local[k + 1]
-            out[b, k + 1] += s * local[k] + c * local[k + 1]
-            out[b, k + 2] += local[k + 2]
+            l0 = _restoring(stiffness[b], static_force[b], k, heave, roll, pitch)
+            l1 = _restoring(stiffness[b], static_force[b], k + 1, heave, roll, pitch)
+            l2 = _restoring(stiffness[b], static_force[b], k + 2, heave, roll, pitch)
+            out[b, k] += c * l0 - s * l1
+            out[b, k + 1] += s * l0 + c * l1
+            out[b, k + 2] += l2
+
+
+@njit(cache=True)
+def _restoring(stiffness, static_force, i, heave, roll, pitch):
+    """Entry i of ``f_static - C (0, 0, heave, roll, pitch, 0)`` in the heading frame [N, N m]."""
+    return static_force[i] - stiffness[i, 2] * heave - stiffness[i, 3] * roll - stiffness[i, 4] * pitch

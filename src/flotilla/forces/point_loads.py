@@ -25,15 +25,21 @@ def add_point_forces(out: np.ndarray, position: np.ndarray, body: np.ndarray, po
 
 
 @njit(cache=True)
+def point_position(body, local, position, rotation):
+    """Global position (x, y, z) [m] of ``local`` on ``body`` (-1: ``local`` is global), as a
+    tuple (no allocation)."""
+    if body < 0:
+        return local[0], local[1], local[2]
+    S = rotation[body]
+    return (position[body, 0] + S[0, 0] * local[0] + S[0, 1] * local[1] + S[0, 2] * local[2],
+            position[body, 1] + S[1, 0] * local[0] + S[1, 1] * local[1] + S[1, 2] * local[2],
+            position[body, 2] + S[2, 0] * local[0] + S[2, 1] * local[1] + S[2, 2] * local[2])
+
+
+@njit(cache=True)
 def place_point(body, local, position, rotation, x):
     """Global position ``x`` (3,) [m] of ``local`` on ``body`` (-1: ``local`` is global)."""
-    if body >= 0:
-        for i in range(3):
-            x[i] = position[body, i] + rotation[body, i, 0] * local[0] + \
-                rotation[body, i, 1] * local[1] + rotation[body, i, 2] * local[2]
-    else:
-        for i in range(3):
-            x[i] = local[i]
+    x[0], x[1], x[2] = point_position(body, local, position, rotation)
 
 
 @njit(cache=True)

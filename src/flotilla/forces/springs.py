@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..dynamics.state import Kinematics
-from .point_loads import add_point_force, add_point_forces, place_point
+from .point_loads import add_point_force, add_point_forces, point_position
 
 
 @dataclass(frozen=True)
@@ -83,11 +83,9 @@ def spring_force(model: SpringModel, kinematics: Kinematics) -> np.ndarray:
 def accumulate_springs(body_a, local_a, body_b, local_b, stiffness, relaxation_length, tension_only,
                        position, rotation, out, tensions):
     """Compiled :func:`spring_force`: adds to ``out`` (B, 6) and writes ``tensions`` (n,) [N]."""
-    xa = np.zeros(3)
-    xb = np.zeros(3)
     for s in range(stiffness.shape[0]):
-        place_point(body_a[s], local_a[s], position, rotation, xa)
-        place_point(body_b[s], local_b[s], position, rotation, xb)
+        xa = point_position(body_a[s], local_a[s], position, rotation)
+        xb = point_position(body_b[s], local_b[s], position, rotation)
         r0, r1, r2 = xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]
         length = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
         tension = 0.0

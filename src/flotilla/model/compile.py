@@ -168,6 +168,24 @@ def _damping_matrix(value, field: str) -> np.ndarray:
     return matrix
 
 
+def _automatic_radiation_method(db: HydroDatabase | None) -> str:
+    """``simulation.radiation: auto``: the method measured faster for this kind of model
+    (benchmarks/results.md). Bodies without hydrodynamic coupling between them (one body, or
+    ``interaction: false``): state space, 1.5-5 times faster than convolution. Interacting
+    bodies: convolution, since the passive fit realises only a few of their coupling entries
+    (the rest stay convolved), so state space runs no faster and costs a fit of 1-2 minutes
+    (docs/theory.md, state-space radiation)."""
+    if db is None or db.n_bodies == 1:
+        return "state_space"
+    from ..radiation.retardation import significant_entries
+    peak = np.abs(db.radiation_damping).max(axis=0)
+    body = np.arange(db.n_dofs) // 6
+    coupled = significant_entries(peak) & (body[:, None] != body[None, :])
+    method = "convolution" if coupled.any() else "state_space"
+    log.info("radiation: auto -> %s (%s)", method, "interacting bodies" if coupled.any() else "no coupling between bodies")
+    return method
+
+
 def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hydro_settings,
                       method: str = "convolution") -> RadiationKernel:
     """Retardation functions of the model's DOFs (zero for dry bodies) and, for
@@ -626,7 +644,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     joints = _joints(case, names)
     hydrostatics = _hydrostatics(case, db, wet_index)
     method = case.simulation.radiation
-    method = "state_space" if method == "auto" else method
+    method = _automatic_radiation_method(db) if method == "auto" else method
     radiation = _radiation_kernel(db, n, dof_map, case.hydrodynamics, method)
     linear = np.stack([_damping_matrix(b.additional_damping.linear if b.additional_damping else None,
                                        f"bodies[{i}].additional_damping.linear") for i, b in enumerate(case.bodies)])

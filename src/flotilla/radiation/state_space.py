@@ -72,8 +72,16 @@ Fitting (per symmetric pair or diagonal entry)
    best fit within ``tolerance`` is taken. When the ERA poles do not reach it, the poles are
    refined by variable projection (Golub-Pereyra, Kaufman's Jacobian; Levenberg-Marquardt on
    the same normalised rows, stability kept by the parametrisation ``Re p = -(d0 + exp(theta))``)
-   followed by a few Lawson (IRLS) reweightings towards the min-max error. An entry still
-   outside the target at ``max_order`` is a fallback.
+   followed by a few Lawson (IRLS) reweightings towards the min-max error.
+4. Higher orders (entries within one body only): when ERA's best fit is still outside the
+   tolerance, the poles come from relaxed vector fitting (Gustavsen & Semlyen 1999, Gustavsen
+   2006) of ``K_hat(w)`` (the kernel's transform on a grid 4 times denser than the reference
+   frequencies, up to ``3 w_band``), 6 to 30 starting pairs plus 4 real poles, up to
+   ``vector_fit_order`` states (stopping when two orders in a row gain less than 10 %); the
+   residues by the same least squares; poles decay no faster than ``w_band`` (faster ones are
+   not determined by the data and make the states stiff). An entry still outside the target
+   is a fallback. (Couplings between bodies do not get these orders: the
+   passivity step gives them up anyway, see below, and they would only cost fit time.)
 
 Significance: entry (k, j) is dropped when its peak is below ``significance`` x
 ``sqrt(peak_kk peak_jj)`` (as :func:`retardation.significant_entries`), and every entry of a DOF
@@ -99,7 +107,19 @@ Where the data are not passive themselves (BEM irregular frequencies, asymmetric
 made symmetric) the fit has to leave them: the damping error counts only what exceeds the
 reference's own negative part (``reference_passivity_gap``); entries whose errors then
 exceed ``tolerance * (1 + passivity_slack)`` become fallbacks (default slack 0), and the
-enforcement is redone, from the unconstrained fits, on the remaining entries.
+enforcement is redone, from the unconstrained fits, on the remaining entries. Of the entries
+beyond the target only one class is given up per round, in this order: couplings between
+bodies, couplings within a body, diagonal entries (so that a body's own block, passive on
+its own as for a single body, is not lost to its couplings with the others).
+
+Multi-body interaction: the scaled damping matrix of interacting bodies is nearly singular
+(triple cuboid: smallest eigenvalue 1e-4 of the largest in the band), so entry-wise errors of
+1 % of each entry's peak make it indefinite by up to 18 % of its largest eigenvalue, and the
+residue perturbation that removes this moves most coupling fits beyond the target: those
+couplings stay convolved (docs/theory.md).
+
+Cache: a fit is pickled under ``$FLOTILLA_CACHE_DIR/state_space`` (default
+``~/.cache/flotilla``), named by a hash of this module's source and of all inputs and options.
 
 References: Kung (1978); Juang & Pappa (1985) ERA; Kristiansen, Egeland & Perez (2005);
 Perez & Fossen (2008); Golub & Pereyra (1973); Gustavsen & Semlyen (2001).
@@ -590,7 +610,8 @@ def _vector_fit_poles(s: np.ndarray, h: np.ndarray, n_pairs: int, n_real: int, b
     Starting poles: ``n_pairs`` lightly damped pairs spread over ``(0, 3 w_band]`` and
     ``n_real`` real poles log-spaced over ``[1e-3, 1] w_band`` (the slow non-oscillating part
     of a kernel whose damping starts linearly from zero). Unstable poles are reflected and every
-    pole decays at least at ``min_decay``. Returns (real poles, complex poles in the upper half).
+    pole decays at a rate between ``min_decay`` and ``w_band``. Returns (real poles, complex
+    poles in the upper half).
     """
     beta = np.linspace(3.0 * bandwidth / n_pairs, 3.0 * bandwidth, n_pairs)
     pc = -beta / 50.0 + 1j * beta
@@ -629,7 +650,9 @@ def _vector_fit_poles(s: np.ndarray, h: np.ndarray, n_pairs: int, n_real: int, b
             A[i1, i2], A[i2, i1] = p.imag, -p.imag
             b[i1] = 2.0
         z = np.linalg.eigvals(A - np.outer(b, sigma) / d)
-        z = np.minimum(-np.abs(z.real), -min_decay) + 1j * z.imag
+        # stable, and no faster than the band: a decay rate far above the data's frequencies is
+        # not determined by them and makes the states stiff for the explicit integrators
+        z = np.clip(-np.abs(z.real), -bandwidth, -min_decay) + 1j * z.imag
         is_real = np.abs(z.imag) <= 1e-9 * np.maximum(np.abs(z), 1e-30)
         pr, pc = z[is_real].real.copy(), z[~is_real & (z.imag > 0)].copy()
     return pr, pc
@@ -684,8 +707,10 @@ def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal, vf
         return best, True
     if vf is not None and vf_order > max_order:
         s, h = vf
+        best_score, stalled = np.inf, 0                   # among vector fitting's orders
         for n_pairs in _VF_PAIRS:
-            if 2 * n_pairs + _VF_REAL > vf_order:
+            # stop at the order limit, or when two orders in a row gained less than 10 %
+            if 2 * n_pairs + _VF_REAL > vf_order or stalled >= 2:
                 break
             pr, pc = _vector_fit_poles(s, h, n_pairs, _VF_REAL, target.bandwidth, target.min_decay)
             c = target.solve(pr, pc)
@@ -696,6 +721,8 @@ def _fit_target(target: _Target, refs, svd, dt_s, tolerance, max_order, goal, vf
             tried.append(rec)
             if rec["score"] <= goal and finish(rec, goal):
                 return rec, True
+            stalled = stalled + 1 if rec["score"] > 0.9 * best_score else 0
+            best_score = min(best_score, rec["score"])
     best = min(tried, key=lambda r: r["score"])
     return best, finish(best, tolerance)
 
@@ -961,9 +988,16 @@ def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None
             with open(partial, "wb") as handle:
                 pickle.dump(system, handle)
             os.replace(partial, path)
+            # keep the newest entries only (every change of this module makes new names)
+            entries = sorted(path.parent.glob("*.pkl"), key=lambda f: f.stat().st_mtime)
+            for stale in entries[:-_CACHE_ENTRIES]:
+                stale.unlink(missing_ok=True)
         except OSError:
             pass
     return system
+
+
+_CACHE_ENTRIES = 64         # fits kept in the cache folder
 
 
 def _cache_path(arguments):

@@ -1,0 +1,230 @@
+"""Profile of the compiled right-hand side: each piece called in a numba loop on a real model's
+arrays (the benchmark cases), in microseconds per call, beside the whole ``rhs_kernel`` and the
+stepping loop's cost per right-hand-side evaluation in a short run.
+
+Usage: python benchmarks/profile_rhs.py [--case cuboid|iea15|triple] [--radiation state_space|convolution]
+       [--calls 100000] [--duration 300]
+
+The state is the case's start perturbed by small random motions, the convolution history random
+velocities of 0.3 m/s (rad/s) filling the whole kernel length, t = 1000 s. Times are CPU time of
+this process (``time.process_time``), so that other users of a shared machine distort them less
+than wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+from numba import njit
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from flotilla.case.load import LoadedCase, validate_case_data  # noqa: E402
+from flotilla.dynamics import compiled as C  # noqa: E402
+from flotilla.dynamics import stepping  # noqa: E402
+from flotilla.dynamics.state import StateLayout  # noqa: E402
+from flotilla.examples import EXAMPLES_DIRECTORY  # noqa: E402
+from flotilla.forces.damping import accumulate_damping  # noqa: E402
+from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402
+from flotilla.forces.hydrostatic import accumulate_hydrostatic  # noqa: E402
+from flotilla.forces.springs import accumulate_springs  # noqa: E402
+from flotilla.model.compile import compile_case  # noqa: E402
+from flotilla.radiation.convolution import history_cache_kernel, memory_integral_cached  # noqa: E402
+from flotilla.simulate import simulate  # noqa: E402
+
+
+def build(name: str, radiation: str, duration: float):
+    if name == "cuboid":
+        import cuboid_jonswap
+        data = cuboid_jonswap.case(duration, "rkv65", radiation)
+    elif name == "iea15":
+        import iea15_semi
+        data = iea15_semi.case(duration, radiation)
+    else:
+        import triple_hinged
+        data = triple_hinged.case(duration, radiation)
+    case = validate_case_data(data, name)
+    return compile_case(LoadedCase(case, Path(EXAMPLES_DIRECTORY), yaml.safe_dump(data), name), progress=False)
+
+
+@njit
+def _loop_rhs(calls, y, m, history, count, user, dy, step_cache, cache, line_warm, line_error):
+    for i in range(calls):
+        C.rhs_kernel(1000.0 + 1e-4 * i, y, m, history, count, user, dy, step_cache, cache, line_warm, line_error)
+
+
+@njit
+def _loop_kinematics(calls, y, m, position, rotation, velocity):
+    for i in range(calls):
+        C._kinematics(m, y, position, rotation, velocity)
+
+
+@njit
+def _loop_sources(calls, m, position, rotation, velocity, history, count, step_cache, cache, forces, mu, tensions,
+                  line_warm, line_error, line_tension):
+    for i in range(calls):
+        C._sources(m, 1000.0 + 1e-4 * i, position, rotation, velocity, history, count, step_cache, cache, forces,
+                   mu, tensions, line_warm, line_error, line_tension)
+
+
+@njit
+def _loop_excitation(calls, m, out):
+    for i in range(calls):
+        evaluate_grid(m.excitation_values, m.excitation_derivatives, m.excitation_time_step, 1000.0 + 1e-4 * i, out)
+
+
+@njit
+def _loop_hydrostatic(calls, m, position, rotation, out):
+    for i in range(calls):
+        accumulate_hydrostatic(m.hs_stiffness, m.hs_static, m.hs_rest_height, position, rotation, out)
+
+
+@njit
+def _loop_springs(calls, m, position, rotation, out, tensions):
+    for i in range(calls):
+        accumulate_springs(m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b,
+                           m.spring_stiffness, m.spring_relaxation_length, m.spring_tension_only,
+                           position, rotation, out, tensions)
+
+
+@njit
+def _loop_damping(calls, m, velocity, out):
+    for i in range(calls):
+        accumulate_damping(m.damping_linear, m.damping_quadratic, velocity, out)
+
+
+@njit
+def _loop_convolution(calls, m, history, count, cache, velocity, mu):
+    nu = velocity.ravel()
+    for i in range(calls):
+        memory_integral_cached(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
+                               1000.0, 0.2, cache, 1000.0 + 1e-6 * i, nu, mu)
+
+
+@njit
+def _loop_history_cache(calls, m, history, count, cache):
+    for i in range(calls):
+        history_cache_kernel(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
+                             1000.0, 0.2, cache)
+
+
+@njit
+def _loop_state_space(calls, m, y, mu, dy):
+    b_count = m.n_bodies
+    for i in range(calls):
+        C._state_space_output(m.ss_output, m.ss_c, y, 13 * b_count, mu)
+        C._state_space_derivative(m.ss_diagonal, m.ss_partner, m.ss_coupling, m.ss_input, m.ss_gain, y, b_count, dy)
+
+
+@njit
+def _loop_accelerations(calls, m, position, rotation, velocity, applied, mu, acceleration, J, multipliers):
+    for i in range(calls):
+        C._accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers)
+
+
+@njit
+def _loop_breakdown(calls, y, m, history, count, user, forces, tensions, line_warm, line_error, line_tension,
+                    reactions):
+    for i in range(calls):
+        C.breakdown_kernel(1000.0 + 1e-4 * i, y, m, history, count, user, forces, tensions, line_warm, line_error,
+                           line_tension, reactions)
+
+
+def timed(label, calls, function, *args):
+    function(1, *args)                       # compile
+    started = time.process_time()
+    function(calls, *args)
+    per_call = (time.process_time() - started) / calls * 1e6
+    print(f"| {label} | {per_call:.3f} |")
+    return per_call
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--case", default="cuboid", choices=["cuboid", "iea15", "triple"])
+    parser.add_argument("--radiation", default="state_space", choices=["state_space", "convolution"])
+    parser.add_argument("--calls", type=int, default=100_000)
+    parser.add_argument("--duration", type=float, default=300.0)
+    args = parser.parse_args()
+    model = build(args.case, args.radiation, max(args.duration, 1100.0))
+    m = C.pack_model(model)
+    b = model.n_bodies
+    n = model.n_dofs
+    layout = StateLayout(b, model.radiation.n_states)
+    rng = np.random.default_rng(1)
+    y = layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)
+    y[layout.position] += rng.normal(scale=0.3, size=3 * b)
+    y[layout.velocity] += rng.normal(scale=0.1, size=6 * b)
+    y[layout.extra] = rng.normal(scale=1e-3, size=layout.n_extra)
+    q = y[layout.quaternion].reshape(b, 4)
+    q[:, 1:] += rng.normal(scale=0.01, size=(b, 3))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    history = rng.normal(scale=0.3, size=(C.history_capacity(model, 1.0), n))
+    count = np.array([int(1000.0 / model.radiation.time_step) + 1], dtype=np.int64)
+    user = np.zeros((b, 6))
+    dy = np.zeros_like(y)
+    step_cache = np.array([1.0 if m.has_convolution else 0.0, 1000.0, 0.2])
+    cache = np.zeros((4, n))
+    line_warm = model.catenaries.new_warm_start()
+    line_error = np.array([-1, 0], dtype=np.int64)
+    position, rotation, velocity = np.empty((b, 3)), np.empty((b, 3, 3)), np.empty((b, 6))
+    C._kinematics(m, y, position, rotation, velocity)
+    forces = np.zeros((b, 6, C.N_SOURCES))
+    mu = np.zeros(n)
+    tensions = np.zeros(model.springs.count)
+    line_tension = np.zeros((model.catenaries.count, 2))
+    rows = m.joints.offsets[-1]
+    calls = args.calls
+    print(f"{args.case}, {args.radiation}: {b} bodies, {layout.n_extra} radiation states, "
+          f"{m.conv_rows.shape[0]} convolved entries ({m.conv_kernels.shape[1] - 1} lags), {rows} joint rows")
+    print("| piece | us per call |\n|---|---|")
+    total = timed("rhs_kernel (whole)", calls, _loop_rhs, y, m, history, count, user, dy, step_cache, cache,
+                  line_warm, line_error)
+    timed("  _kinematics", calls, _loop_kinematics, y, m, position, rotation, velocity)
+    timed("  _sources (all but state space)", calls, _loop_sources, m, position, rotation, velocity, history,
+          count, step_cache, cache, forces, mu, tensions, line_warm, line_error, line_tension)
+    timed("    evaluate_grid (excitation)", calls, _loop_excitation, m, np.empty(n))
+    timed("    accumulate_hydrostatic", calls, _loop_hydrostatic, m, position, rotation, forces[:, :, 0].copy())
+    timed("    accumulate_springs", calls, _loop_springs, m, position, rotation, np.zeros((b, 6)), tensions)
+    timed("    accumulate_damping", calls, _loop_damping, m, velocity, np.zeros((b, 6)))
+    if m.has_convolution:
+        timed("    memory_integral_cached (per stage)", calls, _loop_convolution, m, history, count, cache,
+              velocity, mu)
+        timed("  history_cache_kernel (per step)", max(1, calls // 10), _loop_history_cache, m, history, count,
+              cache)
+    timed("  state-space output and derivative", calls, _loop_state_space, m, y, mu, dy)
+    timed("  _accelerations", calls, _loop_accelerations, m, position, rotation, velocity, np.ones(n) * 1e5, mu,
+          np.empty(n), np.empty((rows, n)), np.empty(rows))
+    timed("breakdown_kernel (per output)", max(1, calls // 10), _loop_breakdown, y, m, history, count, user,
+          forces, tensions, line_warm, line_error, line_tension, np.zeros((model.joints.count, 6)))
+    short = build(args.case, args.radiation, args.duration)
+    simulate(short)                             # warm
+    wall = 0.0
+    advance = stepping.advance
+
+    def timed_advance(*arguments):
+        nonlocal wall
+        started = time.process_time()
+        status = advance(*arguments)
+        wall += time.process_time() - started
+        return status
+
+    stepping.advance = timed_advance
+    ds = simulate(short)
+    stepping.advance = advance
+    evaluations = ds.attrs["integrator_rhs_evaluations"]
+    steps = ds.attrs["integrator_steps"]
+    print(f"| stepping loop, {args.duration:.0f} s run: per rhs evaluation | {wall / evaluations * 1e6:.3f} |")
+    print(f"| stepping loop: per accepted step ({steps} steps, {evaluations / steps:.2f} rhs per step) | "
+          f"{wall / steps * 1e6:.3f} |")
+    print(f"overhead of the loop beyond rhs_kernel: {(wall / evaluations * 1e6 - total):.3f} us per rhs; "
+          f"real-time factor {args.duration / wall:,.0f}")
+
+
+if __name__ == "__main__":
+    main()

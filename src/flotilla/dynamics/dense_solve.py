@@ -1,0 +1,97 @@
+"""Small dense linear solves for the compiled right-hand side (numba, in place, no allocation).
+
+The mass matrix ``M = M_rb(S) + A_inf`` (6B x 6B) is factored once per right-hand side by LU
+*without pivoting* (Doolittle, right-looking, in place: the unit lower factor below the
+diagonal, the upper factor on and above it). No pivoting is needed because ``M`` is positive
+real: ``M_rb`` is symmetric positive definite and A_inf, as BEM gives it, has a positive
+definite symmetric part but need not be exactly symmetric (so a Cholesky factor would not be
+the solve of the same matrix). Every leading block of such a matrix is again positive real, so
+every pivot is positive; a pivot that is not (an unphysical database) makes :func:`lu_factor`
+return False and the caller falls back to ``numpy.linalg.solve``. The right-looking update
+runs along contiguous rows (vectorised) and skips zero multipliers, so a block-diagonal ``M``
+(bodies without hydrodynamic interaction) costs ``O(B 6^3)``, not ``O((6B)^3)``.
+
+With joints the augmented system ``[M -J^T; J 0] (a, lambda) = (r, c)`` is solved by the Schur
+complement (:func:`schur_solve`): ``X = M^-1 J^T``, ``S = J X`` (m x m, positive real for
+independent constraints), ``S lambda = c - J M^-1 r``, ``a = M^-1 r + X lambda``.
+
+Tested against ``numpy.linalg.solve`` on random positive real and KKT systems
+(tests/dynamics/test_dense_solve.py).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True)
+def lu_factor(a):
+    """Factor the square ``a`` in place, ``a = L U`` without pivoting (``L`` unit lower, stored
+    below the diagonal; ``U`` on and above it). Returns False (``a`` then partly overwritten)
+    if a pivot is not positive."""
+    n = a.shape[0]
+    for k in range(n):
+        pivot = a[k, k]
+        if not pivot > 0.0:
+            return False
+        for i in range(k + 1, n):
+            if a[i, k] == 0.0:
+                continue
+            factor = a[i, k] / pivot
+            a[i, k] = factor
+            for j in range(k + 1, n):
+                a[i, j] -= factor * a[k, j]
+    return True
+
+
+@njit(cache=True)
+def lu_solve(lu, b):
+    """Overwrite ``b`` (n,) with the solution of ``L U x = b`` (``lu`` from :func:`lu_factor`)."""
+    n = b.shape[0]
+    for i in range(1, n):
+        acc = b[i]
+        for k in range(i):
+            acc -= lu[i, k] * b[k]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for k in range(i + 1, n):
+            acc -= lu[i, k] * b[k]
+        b[i] = acc / lu[i, i]
+
+
+@njit(cache=True)
+def schur_solve(lu, J, right, X, S, solution):
+    """Solve ``[M -J^T; J 0] (a, lambda) = right`` with ``M = lu`` factored (:func:`lu_factor`),
+    J (m, n), right (n + m,); X (m, n) and S (m, m) are work arrays (on return ``X[r] =
+    M^-1 J[r]`` and S the factored Schur complement ``J M^-1 J^T``). ``solution`` (n + m,)
+    receives (a, lambda). Returns False, with ``solution`` undefined, if S has a pivot that is
+    not positive (dependent constraints)."""
+    rows, n = J.shape
+    for r in range(rows):
+        for k in range(n):
+            X[r, k] = J[r, k]
+        lu_solve(lu, X[r])
+    for i in range(rows):
+        for j in range(rows):
+            acc = 0.0
+            for k in range(n):
+                acc += J[i, k] * X[j, k]
+            S[i, j] = acc
+    a = solution[:n]
+    lam = solution[n:]
+    for k in range(n):
+        a[k] = right[k]
+    lu_solve(lu, a)
+    for i in range(rows):
+        acc = right[n + i]
+        for k in range(n):
+            acc -= J[i, k] * a[k]
+        lam[i] = acc
+    if not lu_factor(S):
+        return False
+    lu_solve(S, lam)
+    for r in range(rows):
+        for k in range(n):
+            a[k] += X[r, k] * lam[r]
+    return True
