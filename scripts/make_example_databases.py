@@ -22,7 +22,7 @@ Regenerate (from the repository root; long, run it niced on one core)::
     python scripts/make_example_databases.py single --time-one                 # timing check
 
 Options: ``--panel-size`` (default 2.0 m), ``--out`` (output
-directory), ``--no-cache``. Results are also cached in the BEM cache (``$FLOTILLA_CACHE``).
+directory), ``--no-cache``. Results are also cached in the BEM cache (``bem/`` of ``$FLOTILLA_CACHE``).
 """
 
 from __future__ import annotations

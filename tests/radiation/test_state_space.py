@@ -47,7 +47,7 @@ def _kernel(db, cutoff=None):
 def no_fit_cache():
     """The fits here are timed and compared: no disk cache (see test_fit_cache)."""
     with pytest.MonkeyPatch.context() as patch:
-        patch.setenv("FLOTILLA_CACHE_DIR", "")
+        patch.setenv("FLOTILLA_CACHE", "")
         yield
 
 
@@ -373,12 +373,12 @@ def test_vector_fitting_takes_over_where_era_orders_are_too_low():
 
 
 def test_fit_cache(tmp_path, monkeypatch):
-    """A fit is stored under FLOTILLA_CACHE_DIR and read back (same realisation), and any
+    """A fit is stored under $FLOTILLA_CACHE/state_space and read back (same realisation), and any
     change of an option is another entry."""
     t = np.arange(0.0, 40.0 + DT / 2, DT)
     K = (np.exp(-0.3 * t) * np.cos(1.2 * t))[:, None, None] * np.array([[2.0]])
     w = np.linspace(0.05, 4.0, 80)
-    monkeypatch.setenv("FLOTILLA_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("FLOTILLA_CACHE", str(tmp_path))
     first = fit_radiation(t, K, w)
     files = list((tmp_path / "state_space").glob("*.pkl"))
     assert len(files) == 1

@@ -47,7 +47,8 @@ Key: SHA-256 of every input (geometry, mesh-file *content* hash, frequencies, di
 density, gravity, panel size, interaction, lid flag, capytaine version, cache-format version).
 File ``<cache_dir>/<key>.nc`` written with :func:`flotilla.hydro.capytaine_io.write_database`
 (atomic) and read back with :func:`~flotilla.hydro.capytaine_io.read_capytaine`. Default
-directory: ``$FLOTILLA_CACHE`` or ``~/.cache/flotilla/bem``; ``cache_dir=False`` disables it.
+directory: ``bem/`` of the cache root (``flotilla.cache``: ``$FLOTILLA_CACHE`` or
+``~/.cache/flotilla``); ``cache_dir=False`` or ``FLOTILLA_CACHE=`` disables it.
 
 Capytaine 3.0 calls used: ``FloatingBody(mesh, dofs, lid_mesh, center_of_mass, name)``,
 ``rigid_body_dofs``, ``Multibody``, ``RadiationProblem``, ``DiffractionProblem``,
@@ -84,10 +85,11 @@ MIN_KH_FINITE_DEPTH = 0.15
 checked here, its exponential fit still fails up to k h = 0.136; 0.15 leaves a margin."""
 
 
-def default_cache_dir() -> Path:
-    """``$FLOTILLA_CACHE`` if set, else ``~/.cache/flotilla/bem``."""
-    env = os.environ.get("FLOTILLA_CACHE")
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "flotilla" / "bem"
+def default_cache_dir() -> Path | None:
+    """``bem/`` of the cache root (``flotilla.cache``: ``$FLOTILLA_CACHE`` or
+    ``~/.cache/flotilla``); None when caching is turned off."""
+    from ..cache import cache_folder
+    return cache_folder("bem")
 
 
 def _capytaine_version() -> str:
@@ -412,8 +414,9 @@ def compute_database(bodies: list[BodyGeometry], omega: np.ndarray, directions: 
                     interaction=interaction, remove_irregular_frequencies=remove_irregular_frequencies)
 
     cache_path = None
-    if cache_dir is not False:
-        directory = default_cache_dir() if cache_dir is None else Path(cache_dir).expanduser()
+    directory = None if cache_dir is False else (default_cache_dir() if cache_dir is None
+                                                 else Path(cache_dir).expanduser())
+    if directory is not None:
         cache_path = directory / f"{key}.nc"
         if cache_path.is_file():
             db = _read_cache(cache_path, [b.name for b in bodies])

@@ -149,17 +149,20 @@ def _history_part(rows, cols, kernels, dt, history, j_last, delta, out):
     if m_max <= 0:
         return
     last = j_last % capacity
+    g = 1.0 - f
+    # the lags m = 1 .. m_max - 1 (weight 1) in at most two runs of the ring buffer: rows
+    # last - m (m <= last), then last - m + capacity
+    first_end = min(last, m_max - 1)
     for e in range(rows.shape[0]):
         K = kernels[e]
         c = cols[e]
-        total = 0.0
-        index = last
-        for m in range(m_max + 1):
-            w = 0.5 if (m == 0 or m == m_max) else 1.0
-            total += w * ((1.0 - f) * K[i0 + m] + f * K[i0 + m + 1]) * history[index, c]
-            index -= 1
-            if index < 0:
-                index = capacity - 1
+        total = 0.5 * (g * K[i0] + f * K[i0 + 1]) * history[last, c]
+        for m in range(1, first_end + 1):
+            total += (g * K[i0 + m] + f * K[i0 + m + 1]) * history[last - m, c]
+        for m in range(first_end + 1, m_max):
+            total += (g * K[i0 + m] + f * K[i0 + m + 1]) * history[last - m + capacity, c]
+        index = (last - m_max) % capacity
+        total += 0.5 * (g * K[i0 + m_max] + f * K[i0 + m_max + 1]) * history[index, c]
         out[rows[e]] += dt * total
 
 

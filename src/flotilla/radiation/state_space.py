@@ -118,8 +118,8 @@ Multi-body interaction: the scaled damping matrix of interacting bodies is nearl
 residue perturbation that removes this moves most coupling fits beyond the target: those
 couplings stay convolved (docs/theory.md).
 
-Cache: a fit is pickled under ``$FLOTILLA_CACHE_DIR/state_space`` (default
-``~/.cache/flotilla``), named by a hash of this module's source and of all inputs and options.
+Cache: a fit is pickled under ``state_space/`` of the cache root (``flotilla.cache``:
+``$FLOTILLA_CACHE`` or ``~/.cache/flotilla``), named by a hash of this module's source and of all inputs and options.
 
 References: Kung (1978); Juang & Pappa (1985) ERA; Kristiansen, Egeland & Perez (2005);
 Perez & Fossen (2008); Golub & Pereyra (1973); Gustavsen & Semlyen (2001).
@@ -1001,11 +1001,12 @@ _CACHE_ENTRIES = 64         # fits kept in the cache folder
 
 
 def _cache_path(arguments):
-    """File of a cached fit: ``$FLOTILLA_CACHE_DIR`` (default ``~/.cache/flotilla``), named
+    """File of a cached fit in ``state_space/`` of the cache root (``flotilla.cache``), named
     by a hash of this module's source and of every input and option (so any change of the
-    code or the data refits); None when ``FLOTILLA_CACHE_DIR`` is empty (no cache)."""
-    root = os.environ.get("FLOTILLA_CACHE_DIR", os.path.join(os.path.expanduser("~"), ".cache", "flotilla"))
-    if not root:
+    code or the data refits); None when caching is turned off (``FLOTILLA_CACHE=``)."""
+    from ..cache import cache_folder
+    folder = cache_folder("state_space")
+    if folder is None:
         return None
     try:
         digest = hashlib.sha256(pathlib.Path(__file__).read_bytes())
@@ -1018,7 +1019,7 @@ def _cache_path(arguments):
             digest.update(array.tobytes())
         else:
             digest.update(repr(value).encode())
-    return pathlib.Path(root) / "state_space" / f"{digest.hexdigest()[:32]}.pkl"
+    return folder / f"{digest.hexdigest()[:32]}.pkl"
 
 
 def _fit_radiation(time, kernel, omega, added_mass, damping, added_mass_infinite, tolerance,
