@@ -326,15 +326,12 @@ def cmd_vlfs(args) -> int:
     except ValueError as exc:
         raise FlotillaError(str(exc)) from None
     layout = GridLayout(nx, ny, gap=args.gap, hinged=not args.no_hinges)
-    hydro = None
     if args.database:
-        hydro = {"database": args.database, "interaction": not args.no_interaction}
-    elif args.no_interaction:
-        hydro = {"bem": {"frequencies": {"start": 0.1, "stop": 2.5, "count": 25}, "directions": [180.0],
-                         "panel_size": args.panel_size}, "interaction": False}
+        hydro = {"database": args.database}
     else:
         hydro = {"bem": {"frequencies": {"start": 0.1, "stop": 2.5, "count": 25}, "directions": [180.0],
-                         "panel_size": args.panel_size}, "interaction": True}
+                         "panel_size": args.panel_size}}
+    hydro["interaction"] = not args.no_interaction
     case = grid_case(layout, hydrodynamics=hydro)
     output = Path(args.output or f"vlfs_{nx}x{ny}.yaml")
     output.write_text("# Written by 'flotilla vlfs'; see flotilla/vlfs.py for the layout rules.\n"

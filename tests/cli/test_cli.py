@@ -86,6 +86,18 @@ def test_every_built_in_example_is_a_valid_case(name):
         assert all(b.geometry is not None for b in loaded.case.bodies if not b.dry)
 
 
+def test_every_built_in_example_is_listed_and_documented(capsys):
+    """`flotilla examples` lists every example, and docs/examples.md names each one."""
+    assert main(["examples"]) == 0
+    listed = {line.split()[0] for line in capsys.readouterr().out.splitlines() if line.strip()}
+    names = {p.stem for p in EXAMPLES.glob("*.yaml")}
+    assert listed == names
+    docs = Path(__file__).resolve().parents[2] / "docs" / "examples.md"
+    if docs.is_file():        # a source checkout
+        text = docs.read_text()
+        assert [n for n in sorted(names) if f"`{n}`" not in text] == []
+
+
 def test_version(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["--version"])

@@ -40,6 +40,14 @@ class LoadedCase:
         return path if path.is_absolute() else (self.base_directory / path)
 
 
+def body_index(names: list[str], name: str, field: str) -> int:
+    """Index of the body ``name`` in ``names`` (case order); a CaseFileError naming ``field``
+    and listing the bodies if there is none."""
+    if name not in names:
+        raise CaseFileError(field, f"unknown body {name!r}; bodies are {names}", show_value=False)
+    return names.index(name)
+
+
 def _field_path(loc: tuple, data: object, missing: bool = False) -> str:
     """Render a pydantic location as a YAML path, skipping union tags and validator names.
 

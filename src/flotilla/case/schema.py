@@ -179,6 +179,18 @@ class Body(Strict):
 
 
 # -- connections ------------------------------------------------------------------------------
+def _check_ends(connection, length_key: str):
+    """A spring's or hawser's second end: ``anchor`` or ``to_body`` with ``to_point``; at most
+    one of ``pretension`` and ``length_key`` (the unstretched length)."""
+    if (connection.anchor is None) == (connection.to_body is None):
+        raise ValueError("give either 'anchor' (a fixed point) or 'to_body' with 'to_point'")
+    if connection.to_body is not None and connection.to_point is None:
+        raise ValueError("'to_body' needs 'to_point' (global coordinates at t = 0)")
+    if connection.pretension is not None and getattr(connection, length_key) is not None:
+        raise ValueError(f"give 'pretension' or {length_key!r}, not both")
+    return connection
+
+
 class SpringConnection(Strict):
     """Linear spring (seed 001 eq. 16-19) from ``point`` on ``body`` to a fixed ``anchor`` or to
     ``to_point`` on ``to_body``; ``pretension`` [N] or ``relaxation_length`` [m]."""
@@ -197,13 +209,7 @@ class SpringConnection(Strict):
 
     @model_validator(mode="after")
     def _ends(self):
-        if (self.anchor is None) == (self.to_body is None):
-            raise ValueError("give either 'anchor' (a fixed point) or 'to_body' with 'to_point'")
-        if self.to_body is not None and self.to_point is None:
-            raise ValueError("'to_body' needs 'to_point' (global coordinates at t = 0)")
-        if self.pretension is not None and self.relaxation_length is not None:
-            raise ValueError("give 'pretension' or 'relaxation_length', not both")
-        return self
+        return _check_ends(self, "relaxation_length")
 
 
 class LineSegmentSpec(Strict):
@@ -357,13 +363,7 @@ class HawserConnection(Strict):
 
     @model_validator(mode="after")
     def _ends(self):
-        if (self.anchor is None) == (self.to_body is None):
-            raise ValueError("give either 'anchor' (a fixed bollard) or 'to_body' with 'to_point'")
-        if self.to_body is not None and self.to_point is None:
-            raise ValueError("'to_body' needs 'to_point' (global coordinates at t = 0)")
-        if self.pretension is not None and self.unstretched_length is not None:
-            raise ValueError("give 'pretension' or 'unstretched_length', not both")
-        return self
+        return _check_ends(self, "unstretched_length")
 
 
 class FenderConnection(Strict):

@@ -137,11 +137,6 @@ class JointModel:
         return self.frame_a[:, 2]
 
     @property
-    def axis_b(self) -> np.ndarray:
-        """(n, 3) joint axis in the axes of body b."""
-        return self.frame_b[:, 2]
-
-    @property
     def type_names(self) -> tuple[str, ...]:
         return tuple(JOINT_TYPES[k] for k in self.kind)
 

@@ -66,14 +66,6 @@ class StateLayout:
             velocity=y[self.velocity].reshape(b, 6),
         )
 
-    def absolute_tolerance(self, atol: float, length_scale: float = 1.0) -> np.ndarray:
-        """Per-component absolute tolerance: ``atol`` for every component.
-
-        Quaternion components are dimensionless (radians-like) and velocity components use the
-        same value; kept in one place so that a scaled version can be introduced later.
-        """
-        return np.full(self.size, float(atol))
-
 
 @dataclass(frozen=True)
 class Kinematics:

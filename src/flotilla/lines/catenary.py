@@ -218,6 +218,19 @@ def _find_touchdown(v_anchor, lengths, weights, loads):
 
 
 @njit(cache=True)
+def _total_weight(lengths, weights, loads):
+    """Weight in water of a whole line [N]: the segments' plus the point loads at their upper
+    joints (the load of the last segment, at the fairlead, is ignored)."""
+    m = lengths.shape[0]
+    total = 0.0
+    for k in range(m):
+        total += weights[k] * lengths[k]
+        if k < m - 1:
+            total += loads[k]
+    return total
+
+
+@njit(cache=True)
 def _evaluate(horizontal, v_fairlead, lengths, weights, stiffnesses, loads, contact, friction):
     """Fairlead position (x, z) [m] relative to the anchor for given (H, V_F).
 
@@ -227,11 +240,7 @@ def _evaluate(horizontal, v_fairlead, lengths, weights, stiffnesses, loads, cont
     segment k (ignored for the last segment).
     """
     m = lengths.shape[0]
-    total_weight = 0.0
-    for k in range(m):
-        total_weight += weights[k] * lengths[k]
-        if k < m - 1:
-            total_weight += loads[k]
+    total_weight = _total_weight(lengths, weights, loads)
     x = 0.0
     z = 0.0
     x_h = 0.0
@@ -327,11 +336,7 @@ def _vertical_limit(v_fairlead, lengths, weights, stiffnesses, loads):
     """Limit H -> 0+ of a line whose anchor lies on the seabed: the suspended part hangs
     vertically above the touchdown. Returns z [m], dz/dV_F, grounded length [m]."""
     m = lengths.shape[0]
-    total_weight = 0.0
-    for k in range(m):
-        total_weight += weights[k] * lengths[k]
-        if k < m - 1:
-            total_weight += loads[k]
+    total_weight = _total_weight(lengths, weights, loads)
     touchdown, inside = _find_touchdown(v_fairlead - total_weight, lengths, weights, loads)
     lowest = 0 if touchdown < 0 else touchdown + 1
     z = 0.0
@@ -555,14 +560,11 @@ def solve_line(X, Z, lengths, weights, stiffnesses, loads, contact, friction, ma
     """
     m = lengths.shape[0]
     total_length = 0.0
-    total_weight = 0.0
     compliance = 0.0
     for k in range(m):
         total_length += lengths[k]
-        total_weight += weights[k] * lengths[k]
         compliance += lengths[k] / stiffnesses[k]
-        if k < m - 1:
-            total_weight += loads[k]
+    total_weight = _total_weight(lengths, weights, loads)
     if not (math.isfinite(X) and math.isfinite(Z)):
         return 0.0, 0.0, 0.0, 0.0, NOT_FINITE, SUSPENDED, 0.0, 0
     X = abs(X)

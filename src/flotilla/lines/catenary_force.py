@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit
 
 from ..dynamics.state import Kinematics
-from ..forces.point_loads import add_point_forces
+from ..forces.point_loads import add_point_force, add_point_forces, place_point
 from .catenary import (
     CONVERGED,
     DEFAULT_MAX_ITERATIONS,
@@ -303,17 +303,9 @@ def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, leng
     x_a = np.zeros(3)
     for i in range(body.shape[0]):
         b = body[i]
-        for k in range(3):
-            x_f[k] = position[b, k] + rotation[b, k, 0] * fairlead[i, 0] + \
-                rotation[b, k, 1] * fairlead[i, 1] + rotation[b, k, 2] * fairlead[i, 2]
         c = anchor_body[i]
-        if c >= 0:
-            for k in range(3):
-                x_a[k] = position[c, k] + rotation[c, k, 0] * anchor[i, 0] + \
-                    rotation[c, k, 1] * anchor[i, 1] + rotation[c, k, 2] * anchor[i, 2]
-        else:
-            for k in range(3):
-                x_a[k] = anchor[i, k]
+        place_point(b, fairlead[i], position, rotation, x_f)
+        place_point(c, anchor[i], position, rotation, x_a)
         dx = x_f[0] - x_a[0]
         dy = x_f[1] - x_a[1]
         span = math.sqrt(dx * dx + dy * dy)
@@ -332,23 +324,8 @@ def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, leng
         anchor_tension[i] = math.sqrt(h_a * h_a + v_a * v_a)
         ux = dx / span if span > 0.0 else 0.0
         uy = dy / span if span > 0.0 else 0.0
-        g0, g1, g2 = -h * ux, -h * uy, -v
-        a0, a1, a2 = x_f[0] - position[b, 0], x_f[1] - position[b, 1], x_f[2] - position[b, 2]
-        out[b, 0] += g0
-        out[b, 1] += g1
-        out[b, 2] += g2
-        out[b, 3] += a1 * g2 - a2 * g1
-        out[b, 4] += a2 * g0 - a0 * g2
-        out[b, 5] += a0 * g1 - a1 * g0
-        if c >= 0:
-            g0, g1, g2 = h_a * ux, h_a * uy, v_a
-            a0, a1, a2 = x_a[0] - position[c, 0], x_a[1] - position[c, 1], x_a[2] - position[c, 2]
-            out[c, 0] += g0
-            out[c, 1] += g1
-            out[c, 2] += g2
-            out[c, 3] += a1 * g2 - a2 * g1
-            out[c, 4] += a2 * g0 - a0 * g2
-            out[c, 5] += a0 * g1 - a1 * g0
+        add_point_force(b, x_f, -h * ux, -h * uy, -v, position, out)
+        add_point_force(c, x_a, h_a * ux, h_a * uy, v_a, position, out)   # nothing for the earth
     return -1, 0
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..case.load import LoadedCase
+from ..case.load import LoadedCase, body_index
 from ..case.schema import Body, CatenaryConnection, Case, RegularWave, SpectrumWave, SpringConnection
 from ..lines.catenary import LineSegment
 from ..lines.catenary_force import CatenaryLine, CatenaryLineModel
@@ -392,13 +392,11 @@ def _catenaries(case: Case, names: list[str]) -> CatenaryLineModel:
     for i, c in enumerate(case.connections):
         if not isinstance(c, CatenaryConnection):
             continue
-        if c.body not in cog:
-            raise CaseFileError(f"connections[{i}].body", f"unknown body {c.body!r}; bodies are {names}",
-                                show_value=False)
+        body = body_index(names, c.body, f"connections[{i}].body")
         segments = tuple(LineSegment(s.length, s.weight, s.stiffness, s.load_at_top) for s in c.segment_list())
         if not c.seabed_contact:
             _check_clear_of_seabed(c, segments, case.environment.water_depth, f"connections[{i}]")
-        lines.append(CatenaryLine(name=c.name, body=names.index(c.body),
+        lines.append(CatenaryLine(name=c.name, body=body,
                                   fairlead=tuple(np.array(c.fairlead) - cog[c.body]), anchor=tuple(c.anchor),
                                   segments=segments, seabed_z=c.seabed_z, seabed_contact=c.seabed_contact,
                                   friction=c.friction))
@@ -438,20 +436,16 @@ def _springs(case: Case, names: list[str]) -> SpringModel:
     body_a, local_a, body_b, local_b, k, l_eq, tension_only = [], [], [], [], [], [], []
     for i, c in entries:
         field = f"connections[{i}]"
-        if c.body not in cog:
-            raise CaseFileError(f"{field}.body", f"unknown body {c.body!r}; bodies are {names}", show_value=False)
         a = np.array(c.point, dtype=float)
-        body_a.append(names.index(c.body))
+        body_a.append(body_index(names, c.body, f"{field}.body"))
         local_a.append(a - cog[c.body])
         if c.to_body is not None:
-            if c.to_body not in cog:
-                raise CaseFileError(f"{field}.to_body", f"unknown body {c.to_body!r}; bodies are {names}",
-                                    show_value=False)
+            to_body = body_index(names, c.to_body, f"{field}.to_body")
             if c.to_body == c.body:
                 raise CaseFileError(f"{field}.to_body", "a spring cannot connect a body to itself",
                                     show_value=False)
             b_point = np.array(c.to_point, dtype=float)
-            body_b.append(names.index(c.to_body))
+            body_b.append(to_body)
             local_b.append(b_point - cog[c.to_body])
         else:
             b_point = np.array(c.anchor, dtype=float)
@@ -493,9 +487,7 @@ def _joints(case: Case, names: list[str]) -> JointModel:
     for i, joint in enumerate(case.joints):
         field = f"joints[{i}]"
         for k, body in enumerate(joint.bodies):
-            if body not in cog:
-                raise CaseFileError(f"{field}.bodies[{k}]", f"unknown body {body!r}; bodies are {names}",
-                                    show_value=False)
+            body_index(names, body, f"{field}.bodies[{k}]")
         if len(joint.bodies) == 2 and joint.bodies[0] == joint.bodies[1]:
             raise CaseFileError(f"{field}.bodies", f"a joint cannot connect body {joint.bodies[0]!r} to itself "
                                 "(give one name for a joint to the earth)", show_value=False)

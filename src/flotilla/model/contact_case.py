@@ -10,17 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..case.load import body_index as _body
 from ..case.schema import Case, FenderConnection, HawserConnection
 from ..dynamics.state import Kinematics
 from ..errors import CaseFileError
 from ..forces.fenders import FenderModel, fender_model
 from ..forces.hawsers import HawserModel, hawser_model
-
-
-def _body(names: list[str], name: str, field: str) -> int:
-    if name not in names:
-        raise CaseFileError(field, f"unknown body {name!r}; bodies are {names}", show_value=False)
-    return names.index(name)
 
 
 def _local(point, body: int, cog: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..case.load import LoadedCase
+from ..case.load import LoadedCase, body_index
 from ..errors import CaseFileError
 from ..lines.moordyn_input import moordyn_input_text
 from .model import MoorDynCoupling
@@ -37,11 +37,8 @@ def _from_file(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling:
         raise CaseFileError("moordyn.input_file", f"MoorDyn input file {str(path)!r} does not exist",
                             show_value=False)
     bodies = settings.bodies if settings.bodies is not None else [b.name for b in loaded.case.bodies if not b.dry]
-    for k, name in enumerate(bodies):
-        if name not in names:
-            raise CaseFileError(f"moordyn.bodies[{k}]", f"unknown body {name!r}; bodies are {names}",
-                                show_value=False)
-    return MoorDynCoupling(path.read_text(errors="replace"), path.name, tuple(names.index(n) for n in bodies),
+    indices = tuple(body_index(names, name, f"moordyn.bodies[{k}]") for k, name in enumerate(bodies))
+    return MoorDynCoupling(path.read_text(errors="replace"), path.name, indices,
                            float(settings.coupling_interval), settle_time=float(settings.settle_time))
 
 
@@ -55,9 +52,7 @@ def _from_lines(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling:
     depth = float(env.water_depth)
     cog = {b.name: np.array(b.center_of_gravity, dtype=float) for b in case.bodies}
     for k, line in enumerate(settings.lines):
-        if line.body not in cog:
-            raise CaseFileError(f"moordyn.lines[{k}].body", f"unknown body {line.body!r}; bodies are {names}",
-                                show_value=False)
+        body_index(names, line.body, f"moordyn.lines[{k}].body")
         if line.anchor[2] < -depth - 1e-9 * depth:
             raise CaseFileError(f"moordyn.lines[{k}].anchor", f"z = {line.anchor[2]:g} m is below the seabed "
                                 f"(water depth {depth:g} m)", show_value=False)

@@ -139,7 +139,12 @@ def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, refe
 
 @njit(cache=True)
 def _history_part(rows, cols, kernels, dt, history, j_last, delta, out):
-    """Add ``sum_m w_m K(delta + m dt) nu(t_J - m dt)`` (the stored samples) to ``out``."""
+    """Add ``sum_m w_m K(delta + m dt) nu(t_J - m dt)`` (the stored samples) to ``out``.
+
+    Trapezoid weights w_m (1/2 at m = 0 and m_max), K interpolated linearly between its
+    samples. Four entries at a time, each with its own sum in the same order as one entry
+    alone (so the result is the same to the last bit): the four independent sums hide the
+    latency of the floating-point additions, which bounds a single running sum."""
     n_lag = kernels.shape[1] - 1
     capacity = history.shape[0]
     x = delta / dt
@@ -149,20 +154,43 @@ def _history_part(rows, cols, kernels, dt, history, j_last, delta, out):
     if m_max <= 0:
         return
     last = j_last % capacity
+    wrap = min(last, m_max - 1)        # lags 1 .. wrap at rows last - m, the rest at last - m + capacity
+    end_row = (last - m_max) % capacity
     g = 1.0 - f
-    # the lags m = 1 .. m_max - 1 (weight 1) in at most two runs of the ring buffer: rows
-    # last - m (m <= last), then last - m + capacity
-    first_end = min(last, m_max - 1)
-    for e in range(rows.shape[0]):
+    n_e = rows.shape[0]
+    e = 0
+    while e + 4 <= n_e:
+        K0, K1, K2, K3 = kernels[e], kernels[e + 1], kernels[e + 2], kernels[e + 3]
+        c0, c1, c2, c3 = cols[e], cols[e + 1], cols[e + 2], cols[e + 3]
+        s0 = 0.5 * (g * K0[i0] + f * K0[i0 + 1]) * history[last, c0]
+        s1 = 0.5 * (g * K1[i0] + f * K1[i0 + 1]) * history[last, c1]
+        s2 = 0.5 * (g * K2[i0] + f * K2[i0 + 1]) * history[last, c2]
+        s3 = 0.5 * (g * K3[i0] + f * K3[i0 + 1]) * history[last, c3]
+        for m in range(1, m_max):
+            r = last - m if m <= wrap else last - m + capacity
+            i = i0 + m
+            s0 += (g * K0[i] + f * K0[i + 1]) * history[r, c0]
+            s1 += (g * K1[i] + f * K1[i + 1]) * history[r, c1]
+            s2 += (g * K2[i] + f * K2[i + 1]) * history[r, c2]
+            s3 += (g * K3[i] + f * K3[i + 1]) * history[r, c3]
+        i = i0 + m_max
+        s0 += 0.5 * (g * K0[i] + f * K0[i + 1]) * history[end_row, c0]
+        s1 += 0.5 * (g * K1[i] + f * K1[i + 1]) * history[end_row, c1]
+        s2 += 0.5 * (g * K2[i] + f * K2[i + 1]) * history[end_row, c2]
+        s3 += 0.5 * (g * K3[i] + f * K3[i + 1]) * history[end_row, c3]
+        out[rows[e]] += dt * s0
+        out[rows[e + 1]] += dt * s1
+        out[rows[e + 2]] += dt * s2
+        out[rows[e + 3]] += dt * s3
+        e += 4
+    for e in range(e, n_e):
         K = kernels[e]
         c = cols[e]
         total = 0.5 * (g * K[i0] + f * K[i0 + 1]) * history[last, c]
-        for m in range(1, first_end + 1):
-            total += (g * K[i0 + m] + f * K[i0 + m + 1]) * history[last - m, c]
-        for m in range(first_end + 1, m_max):
-            total += (g * K[i0 + m] + f * K[i0 + m + 1]) * history[last - m + capacity, c]
-        index = (last - m_max) % capacity
-        total += 0.5 * (g * K[i0 + m_max] + f * K[i0 + m_max + 1]) * history[index, c]
+        for m in range(1, m_max):
+            r = last - m if m <= wrap else last - m + capacity
+            total += (g * K[i0 + m] + f * K[i0 + m + 1]) * history[r, c]
+        total += 0.5 * (g * K[i0 + m_max] + f * K[i0 + m_max + 1]) * history[end_row, c]
         out[rows[e]] += dt * total
 
 

@@ -1,37 +1,13 @@
 """The results of a time-domain run as an xarray Dataset, written to netCDF atomically.
 
-Names (fixed; other tools read them):
-
-- coordinates ``time`` [s], ``body`` (names), ``dof`` = surge, sway, heave, roll, pitch, yaw,
-  ``connection`` (spring names), ``source`` (force contributions);
-- ``motion(time, body, dof)``: x, y, z of the body's centre of gravity [m], global frame; roll,
-  pitch, yaw Euler angles [rad] (seed 001 eq. 6-8);
-- ``velocity(time, body, dof)``: CoG velocity [m/s] and angular velocity [rad/s], global axes;
-- ``wave_elevation(time)`` [m]: incident wave elevation at the global origin (ramp applied);
-- ``connection_force(time, connection)`` [N]: spring tension (positive when stretched);
-- ``line_tension(time, line, end)`` [N]: mooring line tension at the fairlead and the anchor
-  (catenary lines, MoorDyn lines, then the hawsers, equal at both ends);
-- ``fender_force(time, fender)`` [N], ``fender_deflection(time, fender)`` [m]: normal reaction
-  and compression of each fender;
-- ``event_time`` [s], ``event_value`` (event), with the coordinates ``event_kind`` and
-  ``event_object`` (event): the located events (contact, separation, taut, slack, break; see
-  ``dynamics.contacts``);
-- ``force(time, body, dof, source)`` [N, N m]: generalised force about the CoG, global axes
-  (the joints' constraint forces are not a source: see ``joint_force``);
-- ``joint_force(time, joint, component)`` [N, N m]: constraint reaction of each joint on its
-  second body (for a joint to the earth: the earth's force on the body), components ``fx, fy,
-  fz`` [N] and ``mx, my, mz`` [N m] about the joint point, global axes (coordinate ``component``);
-- ``joint_motion(time, joint)``: the joint's free coordinate, hinge angle [rad] or prismatic
-  displacement [m] from rest (0 for ball and fixed joints); the unit of each joint is the
-  coordinate ``joint_motion_units(joint)``, its type ``joint_type(joint)``. Models without
-  joints have a zero-length ``joint`` dimension;
-- ``joint_velocity(time, joint)``: the rate of ``joint_motion`` (hinge [rad/s], prismatic
-  [m/s], 0 for ball and fixed joints); for example a PTO damper ``c`` absorbs
-  ``c joint_velocity^2`` [W].
-
-Attributes: units on every variable, the case file's text, the package version, the
-integrator's statistics ``integrator_steps``, ``integrator_rejected_steps``,
-``integration_wall_time_s`` (the stepping loop alone).
+The names are fixed (other tools read them). Every variable, coordinate and attribute, with its
+dimensions and units, is listed once in ``docs/conventions.md`` ("Results of a time-domain
+run"); each variable also carries ``units`` and ``long_name`` attributes. In short: ``motion``,
+``velocity`` (time, body, dof), ``wave_elevation`` (time), ``connection_force`` (time,
+connection), ``force`` (time, body, dof, source), ``joint_force`` (time, joint, component),
+``joint_motion``, ``joint_velocity`` (time, joint), ``line_tension`` (time, line, end),
+``fender_force``, ``fender_deflection`` (time, fender) and the events table ``event_time``,
+``event_value``, ``event_kind``, ``event_object`` (event).
 """
 
 from __future__ import annotations
@@ -68,7 +44,7 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                   line_tension: np.ndarray | None = None, fender_names: tuple[str, ...] = (),
                   fender_force: np.ndarray | None = None, fender_deflection: np.ndarray | None = None,
                   events: dict | None = None) -> xr.Dataset:
-    """Assemble the results dataset; arrays as documented in the module docstring."""
+    """Assemble the results dataset; arrays as listed in docs/conventions.md (absent ones: zeros)."""
     n_joints = len(joint_names)
     if line_tension is None:
         line_tension = np.zeros((len(time), len(line_names), 2))

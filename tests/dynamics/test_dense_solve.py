@@ -1,0 +1,76 @@
+"""The compiled dense solves (dynamics.dense_solve) against numpy.linalg.solve, 1e-12 relative:
+LU without pivoting of positive real matrices (symmetric positive definite, and with a small
+skew part as BEM's A_inf has), its refusal of a matrix with a non-positive pivot, and the
+Schur-complement solve of the joints' augmented (KKT) system."""
+
+import numpy as np
+import pytest
+
+from flotilla.dynamics.dense_solve import lu_factor, lu_solve, schur_solve
+
+
+def _positive_real(rng, n, skew=0.0):
+    """Scaled like a mass matrix (kg and kg m^2 rows) with a positive definite symmetric part."""
+    a = rng.normal(size=(n, n))
+    spd = a @ a.T + n * np.eye(n)
+    scale = np.where(np.arange(n) % 6 < 3, 1.0, 30.0) * 1e3
+    skew_part = skew * rng.normal(size=(n, n))
+    return scale[:, None] * (spd + skew_part - skew_part.T) * scale[None, :]
+
+
+@pytest.mark.parametrize("n, skew", [(6, 0.0), (18, 0.0), (18, 0.3), (96, 0.1)])
+def test_lu_solve_matches_numpy(n, skew):
+    rng = np.random.default_rng(n)
+    for _ in range(5):
+        matrix = _positive_real(rng, n, skew)
+        right = rng.normal(size=n) * 1e6
+        lu = matrix.copy()
+        assert lu_factor(lu)
+        x = right.copy()
+        lu_solve(lu, x)
+        expected = np.linalg.solve(matrix, right)
+        assert np.max(np.abs(x - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+def test_block_diagonal_factor_stays_block_diagonal():
+    rng = np.random.default_rng(3)
+    matrix = np.zeros((12, 12))
+    matrix[:6, :6] = _positive_real(rng, 6)
+    matrix[6:, 6:] = _positive_real(rng, 6)
+    lu = matrix.copy()
+    assert lu_factor(lu)
+    assert not np.any(lu[:6, 6:]) and not np.any(lu[6:, :6])
+
+
+def test_non_positive_pivot_is_refused():
+    matrix = np.array([[0.0, 1.0], [1.0, 2.0]])
+    assert not lu_factor(matrix.copy())
+    assert not lu_factor(-np.eye(3))
+
+
+@pytest.mark.parametrize("n, rows, skew", [(12, 5, 0.0), (18, 10, 0.2), (96, 70, 0.0)])
+def test_schur_solve_matches_augmented_numpy_solve(n, rows, skew):
+    rng = np.random.default_rng(n + rows)
+    for _ in range(3):
+        matrix = _positive_real(rng, n, skew)
+        J = rng.normal(size=(rows, n)) * np.where(np.arange(n) % 6 < 3, 1.0, 20.0)[None, :]
+        right = np.concatenate([rng.normal(size=n) * 1e6, rng.normal(size=rows)])
+        system = np.block([[matrix, -J.T], [J, np.zeros((rows, rows))]])
+        expected = np.linalg.solve(system, right)
+        lu = matrix.copy()
+        assert lu_factor(lu)
+        solution = np.empty(n + rows)
+        assert schur_solve(lu, J, right, np.empty((rows, n)), np.empty((rows, rows)), solution)
+        for part in (slice(0, n), slice(n, None)):
+            assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
+
+
+def test_dependent_constraints_are_refused():
+    rng = np.random.default_rng(5)
+    n = 12
+    lu = _positive_real(rng, n)
+    assert lu_factor(lu)
+    J = rng.normal(size=(2, n))
+    J = np.vstack([J, J[0]])           # a repeated constraint row: singular Schur complement
+    ok = schur_solve(lu, J, np.ones(n + 3), np.empty((3, n)), np.empty((3, 3)), np.empty(n + 3))
+    assert not ok
