@@ -11,7 +11,7 @@ demo: $(VENV)/.installed
 	$(VENV)/bin/flotilla run --example tc1 -o $(DEMO)/tc1.nc --plot $(DEMO)/tc1_motions.png
 
 test: $(VENV)/.installed-test
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2   # the two cores of CI (pytest-xdist)
 
 benchmark: $(VENV)/.installed
 	$(PY) benchmarks/run_all.py

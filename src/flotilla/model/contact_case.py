@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..case.load import body_index as _body
+from ..case.load import body_index
 from ..case.schema import Case, FenderConnection, HawserConnection
 from ..dynamics.state import Kinematics
 from ..errors import CaseFileError
@@ -38,8 +38,8 @@ def compile_hawsers(case: Case, names: list[str]) -> HawserModel:
     models = []
     for i, c in entries:
         field = f"connections[{i}]"
-        a = _body(names, c.body, f"{field}.body")
-        b = -1 if c.to_body is None else _body(names, c.to_body, f"{field}.to_body")
+        a = body_index(names, c.body, f"{field}.body")
+        b = -1 if c.to_body is None else body_index(names, c.to_body, f"{field}.to_body")
         if a == b:
             raise CaseFileError(f"{field}.to_body", "a hawser cannot connect a body to itself", show_value=False)
         strain = c.tension_curve.argument == "strain_percent"
@@ -63,8 +63,8 @@ def compile_fenders(case: Case, names: list[str]) -> FenderModel:
     models = []
     for i, c in entries:
         field = f"connections[{i}]"
-        a = _body(names, c.body, f"{field}.body")
-        b = -1 if c.plane_body is None else _body(names, c.plane_body, f"{field}.plane_body")
+        a = body_index(names, c.body, f"{field}.body")
+        b = -1 if c.plane_body is None else body_index(names, c.plane_body, f"{field}.plane_body")
         if a == b:
             raise CaseFileError(f"{field}.plane_body", "the fender plane cannot be on the body whose point "
                                 "meets it", show_value=False)
