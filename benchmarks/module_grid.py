@@ -11,7 +11,8 @@ process (clean peak-memory figures). Start-up (case, BEM or database, kernels, s
 is reported apart from the stepping loop.
 
 Usage: python benchmarks/module_grid.py [--duration 3600] [--sizes 2,4,8,16,32]
-       [--interaction-up-to 16] [--radiation convolution,state_space] [--plot cost_vs_bodies.png]
+       [--interaction-up-to 16] [--state-space-interaction-up-to 4]
+       [--radiation convolution,state_space] [--plot module_grid.png]
 """
 
 from __future__ import annotations
@@ -120,6 +121,9 @@ def main() -> None:
     parser.add_argument("--sizes", default="2,4,8,16,32")
     parser.add_argument("--interaction-up-to", type=int, default=16)
     parser.add_argument("--radiation", default="convolution,state_space")
+    parser.add_argument("--state-space-interaction-up-to", type=int, default=4,
+                        help="largest interacting grid fitted with state space (the fit of interacting "
+                             "bodies takes minutes and realises few coupling entries)")
     parser.add_argument("--plot", default=str(HERE / "module_grid.png"))
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--interaction", action="store_true", help=argparse.SUPPRESS)
@@ -131,6 +135,8 @@ def main() -> None:
     for n in (int(v) for v in args.sizes.split(",")):
         for interaction in ((True, False) if n <= args.interaction_up_to else (False,)):
             for radiation in args.radiation.split(","):
+                if interaction and radiation == "state_space" and n > args.state_space_interaction_up_to:
+                    continue
                 rows.append(run_in_subprocess(n, interaction, radiation, args.duration))
                 print(table(rows[-1:]).splitlines()[-1], flush=True)
     print()
