@@ -108,7 +108,7 @@ def plot(rows: list[dict], path: Path) -> None:
                                                f"{'on' if interaction else 'off'}")
     ax.set_xlabel("number of bodies")
     ax.set_ylabel("wall time per simulated second [ms]")
-    ax.set_title("Hinged module grids, 1-hour JONSWAP, one core")
+    ax.set_title("Hinged module grids, JONSWAP Hs 2.5 m Tp 10 s, one core")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -168,21 +168,32 @@ def _damping_matrix(value, field: str) -> np.ndarray:
     return matrix
 
 
+AUTO_STATE_SPACE_MAX_BODIES = 4
+"""``radiation: auto`` fits a state space for at most this many uncoupled bodies."""
+
+
 def _automatic_radiation_method(db: HydroDatabase | None) -> str:
-    """``simulation.radiation: auto``: the method measured faster for this kind of model
-    (benchmarks/results.md). Bodies without hydrodynamic coupling between them (one body, or
-    ``interaction: false``): state space, 1.5-5 times faster than convolution. Interacting
-    bodies: convolution, since the passive fit realises only a few of their coupling entries
-    (the rest stay convolved), so state space runs no faster and costs a fit of 1-2 minutes
-    (docs/theory.md, state-space radiation)."""
+    """``simulation.radiation: auto``: the method measured better for this kind of model
+    (benchmarks/results.md). Up to ``AUTO_STATE_SPACE_MAX_BODIES`` bodies without hydrodynamic
+    coupling between them (one body, or ``interaction: false``): state space, 1.5-5 times faster
+    than convolution. More uncoupled bodies: convolution, because the fit of the whole matrix
+    grows too costly (8 bodies 96 s and 2.5 GB, 16 bodies 348 s and 9.2 GB, measured).
+    Interacting bodies: convolution, since the passive fit realises only a few of their coupling
+    entries (the rest stay convolved), so state space runs no faster and costs a fit of 1-2
+    minutes (docs/theory.md, state-space radiation)."""
     if db is None or db.n_bodies == 1:
         return "state_space"
     from ..radiation.retardation import significant_entries
     peak = np.abs(db.radiation_damping).max(axis=0)
     body = np.arange(db.n_dofs) // 6
     coupled = significant_entries(peak) & (body[:, None] != body[None, :])
-    method = "convolution" if coupled.any() else "state_space"
-    log.info("radiation: auto -> %s (%s)", method, "interacting bodies" if coupled.any() else "no coupling between bodies")
+    if coupled.any():
+        method, why = "convolution", "interacting bodies"
+    elif db.n_bodies > AUTO_STATE_SPACE_MAX_BODIES:
+        method, why = "convolution", f"more than {AUTO_STATE_SPACE_MAX_BODIES} bodies: the fit would cost minutes"
+    else:
+        method, why = "state_space", "no coupling between bodies"
+    log.info("radiation: auto -> %s (%s)", method, why)
     return method
 
 
