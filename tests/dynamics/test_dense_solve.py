@@ -1,12 +1,13 @@
 """The compiled dense solves (dynamics.dense_solve) against numpy.linalg.solve, 1e-12 relative:
 LU without pivoting of positive real matrices (symmetric positive definite, and with a small
 skew part as BEM's A_inf has), its refusal of a matrix with a non-positive pivot, and the
-Schur-complement solve of the joints' augmented (KKT) system."""
+Schur-complement solve of the joints' augmented (KKT) system, with dense, block-diagonal (bodies
+without interaction) and sparse-row (joint) structure."""
 
 import numpy as np
 import pytest
 
-from flotilla.dynamics.dense_solve import lu_factor, lu_solve, schur_solve
+from flotilla.dynamics.dense_solve import lu_envelope, lu_factor, lu_solve, schur_solve
 
 
 def _positive_real(rng, n, skew=0.0):
@@ -27,9 +28,66 @@ def test_lu_solve_matches_numpy(n, skew):
         lu = matrix.copy()
         assert lu_factor(lu)
         x = right.copy()
-        lu_solve(lu, x)
+        lu_solve(lu, _envelope(lu), x)
         expected = np.linalg.solve(matrix, right)
         assert np.max(np.abs(x - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+def _envelope(lu):
+    bounds = np.zeros((2, lu.shape[0]), dtype=np.int64)
+    lu_envelope(lu, bounds)
+    return bounds
+
+
+def _schur(lu, J, right, solution):
+    rows, n = J.shape
+    return schur_solve(lu, _envelope(lu), J, right, np.empty((rows, n)), np.empty((rows, rows)),
+                       np.zeros((2, rows), dtype=np.int64), np.zeros((rows, n), dtype=np.int64),
+                       np.zeros(rows, dtype=np.int64), solution)
+
+
+def _block_diagonal(rng, bodies):
+    matrix = np.zeros((6 * bodies, 6 * bodies))
+    for b in range(bodies):
+        matrix[6 * b:6 * b + 6, 6 * b:6 * b + 6] = _positive_real(rng, 6, 0.1)
+    return matrix
+
+
+def test_block_diagonal_envelope_and_solve():
+    """Bodies without interaction: the envelope stays inside each 6 x 6 block and the solve
+    (which then skips the zero blocks) still matches numpy."""
+    rng = np.random.default_rng(11)
+    matrix = _block_diagonal(rng, 8)
+    lu = matrix.copy()
+    assert lu_factor(lu)
+    bounds = _envelope(lu)
+    start = (np.arange(48) // 6) * 6
+    assert np.all(bounds[0] >= start) and np.all(bounds[1] <= start + 5)
+    right = rng.normal(size=48) * 1e6
+    x = right.copy()
+    lu_solve(lu, bounds, x)
+    expected = np.linalg.solve(matrix, right)
+    assert np.max(np.abs(x - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+def test_schur_solve_with_joint_rows_on_block_diagonal_mass():
+    """A chain of 8 bodies, 7 joints of 5 rows, each row touching only the 12 DOFs of its two
+    bodies (the structure of a hinged module grid without interaction)."""
+    rng = np.random.default_rng(12)
+    bodies = 8
+    n, rows = 6 * bodies, 5 * (bodies - 1)
+    matrix = _block_diagonal(rng, bodies)
+    J = np.zeros((rows, n))
+    for j in range(bodies - 1):
+        J[5 * j:5 * j + 5, 6 * j:6 * j + 12] = rng.normal(size=(5, 12))
+    right = np.concatenate([rng.normal(size=n) * 1e6, rng.normal(size=rows)])
+    expected = np.linalg.solve(np.block([[matrix, -J.T], [J, np.zeros((rows, rows))]]), right)
+    lu = matrix.copy()
+    assert lu_factor(lu)
+    solution = np.empty(n + rows)
+    assert _schur(lu, J, right, solution)
+    for part in (slice(0, n), slice(n, None)):
+        assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
 
 
 def test_block_diagonal_factor_stays_block_diagonal():
@@ -60,7 +118,7 @@ def test_schur_solve_matches_augmented_numpy_solve(n, rows, skew):
         lu = matrix.copy()
         assert lu_factor(lu)
         solution = np.empty(n + rows)
-        assert schur_solve(lu, J, right, np.empty((rows, n)), np.empty((rows, rows)), solution)
+        assert _schur(lu, J, right, solution)
         for part in (slice(0, n), slice(n, None)):
             assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
 
@@ -72,5 +130,5 @@ def test_dependent_constraints_are_refused():
     assert lu_factor(lu)
     J = rng.normal(size=(2, n))
     J = np.vstack([J, J[0]])           # a repeated constraint row: singular Schur complement
-    ok = schur_solve(lu, J, np.ones(n + 3), np.empty((3, n)), np.empty((3, 3)), np.empty(n + 3))
+    ok = _schur(lu, J, np.ones(n + 3), np.empty(n + 3))
     assert not ok

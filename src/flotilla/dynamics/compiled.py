@@ -21,7 +21,7 @@ from numba import njit
 from ..constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_reactions, joint_terms,
                                          rotate_quaternion, split_norms_kernel)
 from .contacts import accumulate_contacts, contact_arrays
-from .dense_solve import lu_factor, lu_solve, schur_solve
+from .dense_solve import lu_envelope, lu_factor, lu_solve, schur_solve
 from ..forces.damping import accumulate_damping
 from ..forces.excitation_grid import evaluate_grid, synthesise
 from ..forces.hydrostatic import accumulate_hydrostatic
@@ -56,7 +56,7 @@ the scratch arrays of the kernels, also fresh from each :func:`pack_model`."""
 Workspace = namedtuple("Workspace", [
     "position", "rotation", "velocity", "forces", "mu", "tensions", "line_tension", "excitation", "applied",
     "acceleration", "inertia_global", "matrix", "right", "solution", "J", "Q", "phi", "multipliers", "X", "S",
-    "no_step", "no_cache",
+    "bounds", "s_bounds", "columns", "counts", "no_step", "no_cache",
 ])
 """Scratch arrays of :func:`rhs_kernel` and :func:`breakdown_kernel`, allocated once per run
 (:func:`new_workspace`) so that a right-hand side allocates nothing. B bodies, n = 6B, m joint
@@ -64,7 +64,9 @@ rows: position (B, 3), rotation (B, 3, 3), velocity (B, 6), forces (B, 6, N_SOUR
 tensions (n_springs,), line_tension (n_lines, 2), excitation, applied, acceleration (n,),
 inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; right, solution
 (n + m,); J (m, n), Q, phi, multipliers (m,); X (m, n), S (m, m) of the Schur complement
-(``dense_solve.schur_solve``); no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
+(``dense_solve.schur_solve``); bounds (2, n), s_bounds (2, m) int the envelopes of the factors of
+matrix and S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
+of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
 ``cache`` arguments of a direct convolution (never written). A kernel's results never stay in
 it: each call overwrites what it uses, so the kernels may share one."""
 
@@ -128,7 +130,9 @@ def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int) 
         line_tension=np.zeros((n_lines, 2)), excitation=np.zeros(n), applied=np.zeros(n), acceleration=np.zeros(n),
         inertia_global=np.zeros((b, 3, 3)), matrix=np.zeros((n, n)), right=np.zeros(n + m), solution=np.zeros(n + m),
         J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((m, n)),
-        S=np.zeros((m, m)), no_step=np.zeros(3), no_cache=np.zeros((4, n)))
+        S=np.zeros((m, m)), bounds=np.zeros((2, n), dtype=np.int64), s_bounds=np.zeros((2, m), dtype=np.int64),
+        columns=np.zeros((m, n), dtype=np.int64), counts=np.zeros(m, dtype=np.int64),
+        no_step=np.zeros(3), no_cache=np.zeros((4, n)))
 
 
 LINE_FIELDS = ("line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
@@ -376,6 +380,7 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     w, jt, added_mass, mass, inertia = m.work, m.joints, m.added_mass, m.mass, m.inertia
     matrix, right, solution, inertia_global, Q, phi, X, S = w.matrix, w.right, w.solution, w.inertia_global, w.Q, \
         w.phi, w.X, w.S
+    bounds, s_bounds, columns, counts = w.bounds, w.s_bounds, w.columns, w.counts
     n = 6 * m.n_bodies
     rows = multipliers.shape[0]
     mass_matrix_kernel(added_mass, mass, inertia, rotation, matrix, inertia_global)
@@ -383,13 +388,15 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     if rows > 0:
         _constraint_right_side(jt, position, rotation, velocity, J, Q, phi, right)
     solved = lu_factor(matrix)
+    if solved:
+        lu_envelope(matrix, bounds)
     if solved and rows == 0:
         for k in range(n):
             acceleration[k] = right[k]
-        lu_solve(matrix, acceleration)
+        lu_solve(matrix, bounds, acceleration)
         return
     if solved:
-        solved = schur_solve(matrix, J, right, X, S, solution)
+        solved = schur_solve(matrix, bounds, J, right, X, S, s_bounds, columns, counts, solution)
     if not solved:
         _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, solution)
     for k in range(n):

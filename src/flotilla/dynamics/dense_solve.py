@@ -9,11 +9,15 @@ the solve of the same matrix). Every leading block of such a matrix is again pos
 every pivot is positive; a pivot that is not (an unphysical database) makes :func:`lu_factor`
 return False and the caller falls back to ``numpy.linalg.solve``. The right-looking update
 runs along contiguous rows (vectorised) and skips zero multipliers, so a block-diagonal ``M``
-(bodies without hydrodynamic interaction) costs ``O(B 6^3)``, not ``O((6B)^3)``.
+(bodies without hydrodynamic interaction) costs ``O(B 6^3)``, not ``O((6B)^3)``. The solves
+use the factor's envelope (:func:`lu_envelope`: per row, the first non-zero column of ``L`` and
+the last of ``U``; fill-in stays inside it), so they skip exact zeros only and cost ``O(6B 6)``
+for a block-diagonal ``M``, with the same result as the full loops.
 
 With joints the augmented system ``[M -J^T; J 0] (a, lambda) = (r, c)`` is solved by the Schur
 complement (:func:`schur_solve`): ``X = M^-1 J^T``, ``S = J X`` (m x m, positive real for
-independent constraints), ``S lambda = c - J M^-1 r``, ``a = M^-1 r + X lambda``.
+independent constraints), ``S lambda = c - J M^-1 r``, ``a = M^-1 r + X lambda``; ``S = J X``
+runs over the non-zero columns of each row of ``J`` (a joint touches at most 12 DOFs).
 
 Tested against ``numpy.linalg.solve`` on random positive real and KKT systems
 (tests/dynamics/test_dense_solve.py).
@@ -45,52 +49,83 @@ def lu_factor(a):
 
 
 @njit(cache=True)
-def lu_solve(lu, b):
-    """Overwrite ``b`` (n,) with the solution of ``L U x = b`` (``lu`` from :func:`lu_factor`)."""
+def lu_envelope(lu, bounds):
+    """Envelope of the factor ``lu`` into ``bounds`` (2, n) int: ``bounds[0, i]`` the first
+    column k < i with ``lu[i, k] != 0`` (i if none), ``bounds[1, i]`` the last column j > i with
+    ``lu[i, j] != 0`` (i if none)."""
+    n = lu.shape[0]
+    for i in range(n):
+        first = i
+        for k in range(i):
+            if lu[i, k] != 0.0:
+                first = k
+                break
+        last = i
+        for j in range(n - 1, i, -1):
+            if lu[i, j] != 0.0:
+                last = j
+                break
+        bounds[0, i] = first
+        bounds[1, i] = last
+
+
+@njit(cache=True)
+def lu_solve(lu, bounds, b):
+    """Overwrite ``b`` (n,) with the solution of ``L U x = b`` (``lu`` from :func:`lu_factor`,
+    ``bounds`` its :func:`lu_envelope`)."""
     n = b.shape[0]
     for i in range(1, n):
         acc = b[i]
-        for k in range(i):
+        for k in range(bounds[0, i], i):
             acc -= lu[i, k] * b[k]
         b[i] = acc
     for i in range(n - 1, -1, -1):
         acc = b[i]
-        for k in range(i + 1, n):
+        for k in range(i + 1, bounds[1, i] + 1):
             acc -= lu[i, k] * b[k]
         b[i] = acc / lu[i, i]
 
 
 @njit(cache=True)
-def schur_solve(lu, J, right, X, S, solution):
-    """Solve ``[M -J^T; J 0] (a, lambda) = right`` with ``M = lu`` factored (:func:`lu_factor`),
-    J (m, n), right (n + m,); X (m, n) and S (m, m) are work arrays (on return ``X[r] =
-    M^-1 J[r]`` and S the factored Schur complement ``J M^-1 J^T``). ``solution`` (n + m,)
-    receives (a, lambda). Returns False, with ``solution`` undefined, if S has a pivot that is
-    not positive (dependent constraints)."""
+def schur_solve(lu, bounds, J, right, X, S, s_bounds, columns, counts, solution):
+    """Solve ``[M -J^T; J 0] (a, lambda) = right`` with ``M = lu`` factored (:func:`lu_factor`,
+    envelope ``bounds``), J (m, n), right (n + m,); X (m, n), S (m, m), s_bounds (2, m),
+    columns (m, n) int and counts (m,) int are work arrays (on return ``X[r] = M^-1 J[r]``, S the
+    factored Schur complement ``J M^-1 J^T``, ``columns[r, :counts[r]]`` the non-zero columns of
+    ``J[r]``). ``solution`` (n + m,) receives (a, lambda). Returns False, with ``solution``
+    undefined, if S has a pivot that is not positive (dependent constraints)."""
     rows, n = J.shape
     for r in range(rows):
+        count = 0
         for k in range(n):
             X[r, k] = J[r, k]
-        lu_solve(lu, X[r])
+            if J[r, k] != 0.0:
+                columns[r, count] = k
+                count += 1
+        counts[r] = count
+        lu_solve(lu, bounds, X[r])
     for i in range(rows):
         for j in range(rows):
             acc = 0.0
-            for k in range(n):
+            for c in range(counts[i]):
+                k = columns[i, c]
                 acc += J[i, k] * X[j, k]
             S[i, j] = acc
     a = solution[:n]
     lam = solution[n:]
     for k in range(n):
         a[k] = right[k]
-    lu_solve(lu, a)
+    lu_solve(lu, bounds, a)
     for i in range(rows):
         acc = right[n + i]
-        for k in range(n):
+        for c in range(counts[i]):
+            k = columns[i, c]
             acc -= J[i, k] * a[k]
         lam[i] = acc
     if not lu_factor(S):
         return False
-    lu_solve(S, lam)
+    lu_envelope(S, s_bounds)
+    lu_solve(S, s_bounds, lam)
     for r in range(rows):
         for k in range(n):
             a[k] += X[r, k] * lam[r]
