@@ -7,7 +7,7 @@ without interaction) and sparse-row (joint) structure."""
 import numpy as np
 import pytest
 
-from flotilla.dynamics.dense_solve import lu_envelope, lu_factor, lu_solve, schur_solve
+from flotilla.dynamics.dense_solve import lu_envelope, lu_factor, lu_solve, schur_solve, structural_envelope
 
 
 def _positive_real(rng, n, skew=0.0):
@@ -46,6 +46,18 @@ def _schur(lu, J, right, solution):
                        np.zeros(rows, dtype=np.int64), solution)
 
 
+def _assert_solves_augmented_system(matrix, J, right):
+    """schur_solve on (matrix, J) against numpy on the whole augmented system, 1e-12 relative."""
+    rows, n = J.shape
+    expected = np.linalg.solve(np.block([[matrix, -J.T], [J, np.zeros((rows, rows))]]), right)
+    lu = matrix.copy()
+    assert lu_factor(lu)
+    solution = np.empty(n + rows)
+    assert _schur(lu, J, right, solution)
+    for part in (slice(0, n), slice(n, None)):
+        assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
+
+
 def _block_diagonal(rng, bodies):
     matrix = np.zeros((6 * bodies, 6 * bodies))
     for b in range(bodies):
@@ -81,13 +93,7 @@ def test_schur_solve_with_joint_rows_on_block_diagonal_mass():
     for j in range(bodies - 1):
         J[5 * j:5 * j + 5, 6 * j:6 * j + 12] = rng.normal(size=(5, 12))
     right = np.concatenate([rng.normal(size=n) * 1e6, rng.normal(size=rows)])
-    expected = np.linalg.solve(np.block([[matrix, -J.T], [J, np.zeros((rows, rows))]]), right)
-    lu = matrix.copy()
-    assert lu_factor(lu)
-    solution = np.empty(n + rows)
-    assert _schur(lu, J, right, solution)
-    for part in (slice(0, n), slice(n, None)):
-        assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
+    _assert_solves_augmented_system(matrix, J, right)
 
 
 def test_block_diagonal_factor_stays_block_diagonal():
@@ -113,14 +119,7 @@ def test_schur_solve_matches_augmented_numpy_solve(n, rows, skew):
         matrix = _positive_real(rng, n, skew)
         J = rng.normal(size=(rows, n)) * np.where(np.arange(n) % 6 < 3, 1.0, 20.0)[None, :]
         right = np.concatenate([rng.normal(size=n) * 1e6, rng.normal(size=rows)])
-        system = np.block([[matrix, -J.T], [J, np.zeros((rows, rows))]])
-        expected = np.linalg.solve(system, right)
-        lu = matrix.copy()
-        assert lu_factor(lu)
-        solution = np.empty(n + rows)
-        assert _schur(lu, J, right, solution)
-        for part in (slice(0, n), slice(n, None)):
-            assert np.max(np.abs(solution[part] - expected[part])) <= 1e-12 * np.max(np.abs(expected[part]))
+        _assert_solves_augmented_system(matrix, J, right)
 
 
 def test_dependent_constraints_are_refused():
@@ -132,3 +131,27 @@ def test_dependent_constraints_are_refused():
     J = np.vstack([J, J[0]])           # a repeated constraint row: singular Schur complement
     ok = _schur(lu, J, np.ones(n + 3), np.empty(n + 3))
     assert not ok
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_structural_envelope_contains_every_factor_of_its_pattern(seed):
+    """The envelope found once from the pattern (block-diagonal bodies plus random couplings,
+    as A_inf with partial interaction) contains the non-zeros of the actual factor, so the
+    solves with it match numpy."""
+    rng = np.random.default_rng(seed)
+    bodies = 5
+    n = 6 * bodies
+    matrix = _block_diagonal(rng, bodies)
+    coupling = rng.random((n, n)) < 0.03
+    matrix = matrix + np.where(coupling | coupling.T, rng.normal(size=(n, n)), 0.0) * 1e2
+    bounds = np.zeros((2, n), dtype=np.int64)
+    structural_envelope(matrix != 0.0, bounds)
+    lu = matrix.copy()
+    assert lu_factor(lu)
+    actual = _envelope(lu)
+    assert np.all(bounds[0] <= actual[0]) and np.all(bounds[1] >= actual[1])
+    right = rng.normal(size=n)
+    x = right.copy()
+    lu_solve(lu, bounds, x)
+    expected = np.linalg.solve(matrix, right)
+    assert np.max(np.abs(x - expected)) <= 1e-12 * np.max(np.abs(expected))

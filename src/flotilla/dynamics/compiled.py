@@ -21,7 +21,7 @@ from numba import njit
 from ..constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_reactions, joint_terms,
                                          rotate_quaternion, split_norms_kernel)
 from .contacts import accumulate_contacts, contact_arrays
-from .dense_solve import lu_envelope, lu_factor, lu_solve, schur_solve
+from .dense_solve import lu_factor, lu_solve, schur_solve, structural_envelope
 from ..forces.damping import accumulate_damping
 from ..forces.excitation_grid import evaluate_grid, synthesise
 from ..forces.hydrostatic import accumulate_hydrostatic
@@ -64,8 +64,8 @@ rows: position (B, 3), rotation (B, 3, 3), velocity (B, 6), forces (B, 6, N_SOUR
 tensions (n_springs,), line_tension (n_lines, 2), excitation, applied, acceleration (n,),
 inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; right, solution
 (n + m,); J (m, n), Q, phi, multipliers (m,); X (m, n), S (m, m) of the Schur complement
-(``dense_solve.schur_solve``); bounds (2, n), s_bounds (2, m) int the envelopes of the factors of
-matrix and S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
+(``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor (fixed, set by
+:func:`new_workspace`), s_bounds (2, m) int that of S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
 of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
 ``cache`` arguments of a direct convolution (never written). A kernel's results never stay in
 it: each call overwrites what it uses, so the kernels may share one."""
@@ -117,20 +117,27 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
         **dict(zip(LINE_FIELDS, model.catenaries.kernel_arguments())),
         joints=joint_arrays(model.joints),
         contacts=contact_arrays(model),
-        work=new_workspace(model.n_bodies, springs.count, model.catenaries.count, model.joints.n_rows),
+        work=new_workspace(model.n_bodies, springs.count, model.catenaries.count, model.joints.n_rows,
+                           radiation.added_mass_infinite),
     )
 
 
-def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int) -> Workspace:
-    """A :data:`Workspace` for ``n_bodies`` bodies, springs, catenary lines and joint rows."""
+def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int,
+                  added_mass: np.ndarray) -> Workspace:
+    """A :data:`Workspace` for ``n_bodies`` bodies, springs, catenary lines and joint rows; its
+    ``bounds`` hold the envelope of the mass matrix's LU factor, fixed by the pattern of
+    ``M_rb(S)`` (6 x 6 blocks) and of ``added_mass`` (``dense_solve.structural_envelope``)."""
     b, n, m = n_bodies, 6 * n_bodies, joint_rows
+    pattern = (np.asarray(added_mass) != 0.0) | np.kron(np.eye(b, dtype=bool), np.ones((6, 6), dtype=bool))
+    bounds = np.zeros((2, n), dtype=np.int64)
+    structural_envelope(pattern, bounds)
     return Workspace(
         position=np.zeros((b, 3)), rotation=np.zeros((b, 3, 3)), velocity=np.zeros((b, 6)),
         forces=np.zeros((b, 6, N_SOURCES)), mu=np.zeros(n), tensions=np.zeros(n_springs),
         line_tension=np.zeros((n_lines, 2)), excitation=np.zeros(n), applied=np.zeros(n), acceleration=np.zeros(n),
         inertia_global=np.zeros((b, 3, 3)), matrix=np.zeros((n, n)), right=np.zeros(n + m), solution=np.zeros(n + m),
         J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((m, n)),
-        S=np.zeros((m, m)), bounds=np.zeros((2, n), dtype=np.int64), s_bounds=np.zeros((2, m), dtype=np.int64),
+        S=np.zeros((m, m)), bounds=bounds, s_bounds=np.zeros((2, m), dtype=np.int64),
         columns=np.zeros((m, n), dtype=np.int64), counts=np.zeros(m, dtype=np.int64),
         no_step=np.zeros(3), no_cache=np.zeros((4, n)))
 
@@ -388,8 +395,6 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     if rows > 0:
         _constraint_right_side(jt, position, rotation, velocity, J, Q, phi, right)
     solved = lu_factor(matrix)
-    if solved:
-        lu_envelope(matrix, bounds)
     if solved and rows == 0:
         for k in range(n):
             acceleration[k] = right[k]

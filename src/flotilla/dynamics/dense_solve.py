@@ -11,7 +11,8 @@ return False and the caller falls back to ``numpy.linalg.solve``. The right-look
 runs along contiguous rows (vectorised) and skips zero multipliers, so a block-diagonal ``M``
 (bodies without hydrodynamic interaction) costs ``O(B 6^3)``, not ``O((6B)^3)``. The solves
 use the factor's envelope (:func:`lu_envelope`: per row, the first non-zero column of ``L`` and
-the last of ``U``; fill-in stays inside it), so they skip exact zeros only and cost ``O(6B 6)``
+the last of ``U``; fill-in stays inside it; for the mass matrix it is found once per run from
+its fixed pattern, :func:`structural_envelope`), so they skip exact zeros only and cost ``O(6B 6)``
 for a block-diagonal ``M``, with the same result as the full loops.
 
 With joints the augmented system ``[M -J^T; J 0] (a, lambda) = (r, c)`` is solved by the Schur
@@ -46,6 +47,23 @@ def lu_factor(a):
             for j in range(k + 1, n):
                 a[i, j] -= factor * a[k, j]
     return True
+
+
+def structural_envelope(pattern, bounds):
+    """An envelope of the LU factor of every matrix with the non-zero ``pattern`` (n, n) bool,
+    into ``bounds`` (2, n) int, found once instead of scanning each factor: without pivoting a
+    row of ``L`` starts no earlier than that row of the matrix, and ``U[i, j]`` is zero above the
+    first non-zero of column ``j`` (the eliminations never reach there), so ``bounds[0, i]`` is
+    the first non-zero column of row i and ``bounds[1, i]`` the last column whose first non-zero
+    row is at most i. A superset of :func:`lu_envelope` of any such factor."""
+    import numpy as np
+    n = pattern.shape[0]
+    pattern = pattern | np.eye(n, dtype=bool)
+    first_column = np.argmax(pattern, axis=1)            # first non-zero of each row
+    first_row = np.argmax(pattern, axis=0)               # first non-zero of each column
+    bounds[0] = np.minimum(first_column, np.arange(n))
+    for i in range(n):
+        bounds[1, i] = max(i, int(np.max(np.nonzero(first_row <= i)[0])))
 
 
 @njit(cache=True)
