@@ -34,7 +34,8 @@ from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402
 from flotilla.forces.hydrostatic import accumulate_hydrostatic  # noqa: E402
 from flotilla.forces.springs import accumulate_springs  # noqa: E402
 from flotilla.model.compile import compile_case  # noqa: E402
-from flotilla.radiation.convolution import history_cache_kernel, memory_integral_cached  # noqa: E402
+from flotilla.radiation.convolution import (append_history_kernel, history_cache_kernel,  # noqa: E402
+                                            memory_integral_cached, restart_far_field)
 from flotilla.simulate import simulate  # noqa: E402
 
 
@@ -102,15 +103,29 @@ def _loop_damping(calls, m, velocity, out):
 def _loop_convolution(calls, m, history, count, cache, velocity, mu):
     nu = velocity.ravel()
     for i in range(calls):
-        memory_integral_cached(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
-                               1000.0, 0.2, cache, 1000.0 + 1e-6 * i, nu, mu)
+        memory_integral_cached(m.conv, history, count, 1000.0, 0.2, cache, 1000.0 + 1e-6 * i, nu, mu)
 
 
 @njit
 def _loop_history_cache(calls, m, history, count, cache):
     for i in range(calls):
-        history_cache_kernel(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
-                             1000.0, 0.2, cache)
+        history_cache_kernel(m.conv, history, count, 1000.0, 0.2, cache)
+
+
+@njit
+def _loop_append(calls, m, history, count, y, f):
+    """Extend the history by one step of 0.2 s (4 samples) and the far blocks it completes."""
+    b_count = m.n_bodies
+    vel = slice(7 * b_count, 13 * b_count)
+    for i in range(calls):
+        t0 = (count[0] - 1) * m.conv.time_step
+        append_history_kernel(m.conv, history, count, t0, y[vel], f[vel], t0 + 0.2, y[vel], f[vel])
+
+
+@njit
+def _loop_project(calls, m, y, before):
+    for i in range(calls):
+        C.project_model(m, y, before)
 
 
 @njit
@@ -164,8 +179,9 @@ def main() -> None:
     q = y[layout.quaternion].reshape(b, 4)
     q[:, 1:] += rng.normal(scale=0.01, size=(b, 3))
     q /= np.linalg.norm(q, axis=1)[:, None]
-    history = rng.normal(scale=0.3, size=(C.history_capacity(model, 1.0), n))
+    history = rng.normal(scale=0.3, size=(C.history_capacity(model, 1.0, m), n))
     count = np.array([int(1000.0 / model.radiation.time_step) + 1], dtype=np.int64)
+    restart_far_field(m.conv, history, count)
     user = np.zeros((b, 6))
     dy = np.zeros_like(y)
     step_cache = np.array([1.0 if m.has_convolution else 0.0, 1000.0, 0.2])
@@ -181,7 +197,8 @@ def main() -> None:
     rows = m.joints.offsets[-1]
     calls = args.calls
     print(f"{args.case}, {args.radiation}: {b} bodies, {layout.n_extra} radiation states, "
-          f"{m.conv_rows.shape[0]} convolved entries ({m.conv_kernels.shape[1] - 1} lags), {rows} joint rows")
+          f"{m.conv.rows.shape[0]} convolved entries ({m.conv.near.shape[1] - 2} near lags, far blocks of "
+          f"{list(m.conv.level_block)} x {list(m.conv.level_parts)}), {rows} joint rows")
     print("| piece | us per call |\n|---|---|")
     total = timed("rhs_kernel (whole)", calls, _loop_rhs, y, m, history, count, user, dy, step_cache, cache,
                   line_warm, line_error)
@@ -202,6 +219,13 @@ def main() -> None:
           np.empty(n), np.empty((rows, n)), np.empty(rows))
     timed("breakdown_kernel (per output)", max(1, calls // 10), _loop_breakdown, y, m, history, count, user,
           forces, tensions, line_warm, line_error, line_tension, np.zeros((model.joints.count, 6)))
+    if m.has_convolution:
+        grown = np.zeros((C.history_capacity(model, 1.0, m) + 40 * calls, n))
+        grown[:history.shape[0]] = history
+        timed("append_history_kernel + far blocks (per 0.2 s step)", max(1, calls // 10), _loop_append, m,
+              grown, count.copy(), y, dy)
+    if rows:
+        timed("project_model (per accepted step)", max(1, calls // 10), _loop_project, m, y.copy(), np.zeros(2))
     short = build(args.case, args.radiation, args.duration)
     simulate(short)                             # warm
     wall = 0.0

@@ -23,14 +23,16 @@ from .dynamics.state import StateLayout
 from .errors import IntegrationError, ModelError, SimulationError
 from .integrate import IntegrationOptions, integrate
 from .model.model import Model
+from .radiation.convolution import MAX_STEP_SAMPLES
 from .results.dataset import build_dataset
 from .waves.ramp import smooth_ramp
 from .waves.wave_field import elevation
 
 log = logging.getLogger(__name__)
 
-CONVOLUTION_STEPS_PER_KERNEL_STEP = 4
-"""With convolution radiation, the integrator step is limited to this many kernel steps."""
+CONVOLUTION_STEPS_PER_KERNEL_STEP = MAX_STEP_SAMPLES
+"""With convolution radiation, the integrator step is limited to this many kernel steps
+(``radiation.convolution.MAX_STEP_SAMPLES``)."""
 
 MAX_TILT = np.radians(60.0)
 """A floating body whose roll or pitch exceeds this has capsized or gone unstable: stop."""

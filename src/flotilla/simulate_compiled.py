@@ -18,6 +18,7 @@ from .dynamics.equations import warn_initial_violation
 from .dynamics.state import StateLayout
 from .errors import SimulationError
 from .integrate import METHODS
+from .radiation.convolution import restart_far_field
 from .integrate.runge_kutta import initial_step
 from .model.model import Model
 from .simulate import MAX_TILT, Progress, integrator_options, output_grid, results_dataset
@@ -35,7 +36,7 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
     arrays = pack_model(model)
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
     step_limit = options.max_step if adaptive else options.fixed_step
-    history = np.zeros((history_capacity(model, step_limit), model.n_dofs))
+    history = np.zeros((history_capacity(model, step_limit, arrays), model.n_dofs))
     count = np.zeros(1, dtype=np.int64)
     y = layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)
     joint_violation = np.zeros(2)     # [m, rad] largest violation before a projection
@@ -46,6 +47,7 @@ def simulate_compiled(model: Model, *, progress: Callable[[Progress], None] | No
         joint_violation[:] = 0.0
     history[0] = y[layout.velocity]
     count[0] = 1
+    restart_far_field(arrays.conv, history, count)
     start_events(arrays.contacts, model, layout.kinematics(y))
     user = np.zeros((model.n_bodies, 6))
     f = np.empty_like(y)

@@ -8,9 +8,9 @@ interpolates a synthesised grid; see tests/forces/test_excitation_grid.py)."""
 import numpy as np
 import pytest
 
-from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, pack_model, rhs_kernel
+from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, history_capacity, pack_model, rhs_kernel
 from flotilla.dynamics.equations import EquationsOfMotion
-from flotilla.radiation.convolution import ConvolutionMemory
+from flotilla.radiation.convolution import restart_far_field
 
 from support.cases import build_model, random_state
 
@@ -54,7 +54,11 @@ def _history(model, rng, equations, arrays):
     for j in range(steps + 1):
         memory.history[j % memory.capacity] = samples[j]
     memory.count = steps + 1
-    return memory.history.copy(), np.array([steps + 1], dtype=np.int64), steps * memory.dt
+    history = np.zeros((history_capacity(model, 0.2, arrays), n))
+    history[:steps + 1] = samples
+    count = np.array([steps + 1], dtype=np.int64)
+    restart_far_field(arrays.conv, history, count)
+    return history, count, steps * memory.dt
 
 
 def test_rhs_matches_reference(model):
@@ -62,7 +66,6 @@ def test_rhs_matches_reference(model):
     equations = EquationsOfMotion(model, max_step=0.2)
     arrays = pack_model(model, kernel_threshold=0.0)
     history, count, t_last = _history(model, rng, equations, arrays)
-    assert history.shape[0] == equations.memory.capacity
     user = np.zeros((model.n_bodies, 6))
     for trial in range(20):
         y = random_state(model, rng)
@@ -114,21 +117,22 @@ def test_step_history_cache_matches_direct_convolution(model):
     direct evaluation is piecewise linear in the stage time, with kinks every kernel step, while
     the cubic through four history evaluations is smooth; both approximate the exact
     convolution within (w_max dt)^2 / 8 ~ 2e-3)."""
-    from flotilla.radiation.convolution import (history_cache_kernel, memory_integral_cached,
-                                                memory_integral_kernel, significant_kernel_entries)
-    rows, cols, kernels = significant_kernel_entries(model.radiation.kernel, 0.0)
+    from flotilla.radiation.convolution import (convolution_arrays, history_cache_kernel, memory_integral_cached,
+                                                memory_integral_kernel)
+    conv = convolution_arrays(model.radiation.kernel, model.radiation.time_step, threshold=0.0)
     dt, n = model.radiation.time_step, model.n_dofs
     rng = np.random.default_rng(3)
     times = np.arange(2000) * dt
     freqs, phases = rng.uniform(0.3, 1.2, size=(8, n)), rng.uniform(0, 2 * np.pi, size=(8, n))
     history = np.sin(times[:, None, None] * freqs[None] + phases[None]).sum(axis=1)
     count = np.array([len(times)], dtype=np.int64)
+    restart_far_field(conv, history, count)
     t0, h = times[-1] + 0.013, 0.2
     cache = np.zeros((4, n))
-    history_cache_kernel(rows, cols, kernels, dt, history, count, t0, h, cache)
+    history_cache_kernel(conv, history, count, t0, h, cache)
     direct, cached = np.zeros(n), np.zeros(n)
     for s in (0.0, 0.1, 0.2, 0.3, 0.5, 0.8, 0.9, 1.0):
         velocity = rng.normal(size=n)
-        memory_integral_kernel(rows, cols, kernels, dt, history, count, t0 + s * h, velocity, direct)
-        memory_integral_cached(rows, cols, kernels, dt, history, count, t0, h, cache, t0 + s * h, velocity, cached)
+        memory_integral_kernel(conv, history, count, t0 + s * h, velocity, direct)
+        memory_integral_cached(conv, history, count, t0, h, cache, t0 + s * h, velocity, cached)
         np.testing.assert_allclose(cached, direct, rtol=0, atol=5e-3 * np.abs(direct).max())

@@ -39,5 +39,6 @@ def test_constant_velocity_gives_kernel_integral():
     for j in range(300):
         memory.append_step(j * dt, np.array([2.0]), np.zeros(1), (j + 1) * dt, np.array([2.0]), np.zeros(1))
     mu = memory.integral(300 * dt, np.array([2.0]))[0]
-    expected = 2.0 * np.trapezoid(K[:, 0, 0], dx=dt)
+    # the kernel drops linearly to zero over one step after its last sample (module docstring)
+    expected = 2.0 * np.trapezoid(np.append(K[:, 0, 0], 0.0), dx=dt)
     np.testing.assert_allclose(mu, expected, rtol=1e-12)

@@ -28,7 +28,7 @@ from ..forces.hydrostatic import accumulate_hydrostatic
 from ..forces.springs import accumulate_springs
 from ..lines.catenary_force import accumulate_catenary
 from ..model.model import Model
-from ..radiation.convolution import memory_integral_cached, memory_integral_kernel, significant_kernel_entries
+from ..radiation.convolution import convolution_arrays, history_rows, memory_integral_cached, memory_integral_kernel
 from .state import StateLayout
 
 ModelArrays = namedtuple("ModelArrays", [
@@ -39,7 +39,7 @@ ModelArrays = namedtuple("ModelArrays", [
     "spring_relaxation_length", "spring_tension_only",
     "excitation_values", "excitation_derivatives", "excitation_time_step", "ramp_duration",
     "has_excitation",
-    "conv_rows", "conv_cols", "conv_kernels", "conv_time_step", "has_convolution",
+    "conv", "has_convolution",
     "ss_diagonal", "ss_partner", "ss_coupling", "ss_input", "ss_gain", "ss_output", "ss_c",
     "line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
     "line_weight", "line_stiffness", "line_joint_load", "line_on_seabed", "line_friction", "line_max_strain",
@@ -73,7 +73,7 @@ it: each call overwrites what it uses, so the kernels may share one."""
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
 
 
-def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
+def pack_model(model: Model, *, kernel_threshold: float = 1e-3, convolution_block: int | None = None) -> ModelArrays:
     """Arrays of ``model`` for the compiled kernels.
 
     The excitation is synthesised once on a uniform grid (``forces.excitation_grid``) covering
@@ -91,11 +91,9 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
         values, derivatives, dt_ex = np.zeros((2, n)), np.zeros((2, n)), 1.0
     radiation = model.radiation
     has_convolution = bool(np.any(radiation.convolution_kernel))
-    if has_convolution:
-        rows, cols, kernels = significant_kernel_entries(radiation.convolution_kernel, kernel_threshold,
-                                                         reference=radiation.kernel)
-    else:
-        rows, cols, kernels = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 2))
+    conv = convolution_arrays(radiation.convolution_kernel if has_convolution else np.zeros((2, n, n)),
+                              radiation.time_step, threshold=kernel_threshold, reference=radiation.kernel,
+                              first_block=convolution_block)
     f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     return ModelArrays(
         n_bodies=model.n_bodies, mass=f8(model.mass), inertia=f8(model.inertia),
@@ -111,8 +109,7 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3) -> ModelArrays:
         excitation_values=f8(values), excitation_derivatives=f8(derivatives),
         excitation_time_step=float(dt_ex), ramp_duration=float(ex.ramp_duration),
         has_excitation=has_excitation,
-        conv_rows=rows, conv_cols=cols, conv_kernels=f8(kernels),
-        conv_time_step=float(radiation.time_step), has_convolution=has_convolution,
+        conv=conv, has_convolution=has_convolution,
         **_state_space_arrays(radiation.state_space),
         **dict(zip(LINE_FIELDS, model.catenaries.kernel_arguments())),
         joints=joint_arrays(model.joints),
@@ -162,10 +159,10 @@ def _state_space_arrays(system) -> dict:
                 ss_gain=f8(system.state_gain), ss_output=i8(system.state_output), ss_c=f8(system.state_c))
 
 
-def history_capacity(model: Model, max_step: float) -> int:
-    """Rows of the radiation ring buffer for a step limit ``max_step`` [s]."""
-    n_lag = model.radiation.convolution_kernel.shape[0]
-    return n_lag + int(np.ceil(max_step / model.radiation.time_step)) + 4
+def history_capacity(model: Model, max_step: float, arrays: ModelArrays) -> int:
+    """Rows of the radiation ring buffer for a step limit ``max_step`` [s]
+    (``radiation.convolution.history_rows``)."""
+    return history_rows(arrays.conv, model.radiation.convolution_kernel.shape[0], max_step)
 
 
 @njit(cache=True)
@@ -227,7 +224,7 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
     lines = (m.line_body, m.line_fairlead, m.line_anchor_body, m.line_anchor, m.line_segment_start, m.line_length,
              m.line_weight, m.line_stiffness, m.line_joint_load, m.line_on_seabed, m.line_friction,
              m.line_max_strain, m.line_tolerance, m.line_max_iterations)
-    convolution = (m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, m.has_convolution)
+    convolution = (m.conv, m.has_convolution)
     connections = forces[:, :, 3]
     forces[:] = 0.0
     accumulate_hydrostatic(hs[0], hs[1], hs[2], position, rotation, forces[:, :, 0])
@@ -279,17 +276,16 @@ def _catenary_source(lines, position, rotation, out, line_tension, line_warm, li
 def _memory_source(convolution, history, count, step_cache, cache, t, velocity, mu):
     """The convolution's memory force mu (6B,) [N, N m] at t (zero without convolved entries);
     from the step's history cache when step_cache[0] > 0 (``radiation.convolution``).
-    convolution: (conv_rows, conv_cols, conv_kernels, conv_time_step, has_convolution)."""
-    rows, cols, kernels, time_step, has_convolution = convolution
+    convolution: (conv, has_convolution) of :data:`ModelArrays`."""
+    conv, has_convolution = convolution
     if not has_convolution:
         mu[:] = 0.0
         return
     nu = velocity.ravel()
     if step_cache[0] > 0.0:
-        memory_integral_cached(rows, cols, kernels, time_step, history, count, step_cache[1], step_cache[2], cache,
-                               t, nu, mu)
+        memory_integral_cached(conv, history, count, step_cache[1], step_cache[2], cache, t, nu, mu)
     else:
-        memory_integral_kernel(rows, cols, kernels, time_step, history, count, t, nu, mu)
+        memory_integral_kernel(conv, history, count, t, nu, mu)
 
 
 @njit(cache=True)

@@ -117,8 +117,7 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             h = min(fixed_step, t_end - t)
         # the convolution's stored history is fixed during the step: evaluate it once
         if m.has_convolution:
-            history_cache_kernel(m.conv_rows, m.conv_cols, m.conv_kernels, m.conv_time_step, history, count,
-                                 t, h, cache)
+            history_cache_kernel(m.conv, history, count, t, h, cache)
             step_cache[0] = 1.0
             step_cache[1] = t
             step_cache[2] = h
@@ -194,7 +193,7 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
                                   cache, line_warm, line_error, counters)
         if m.has_convolution:
-            append_history_kernel(m.conv_time_step, history, count, t, y[vel], f[vel], t_new,
+            append_history_kernel(m.conv, history, count, t, y[vel], f[vel], t_new,
                                   y_new[vel], f_new[vel])
         for i in range(n):
             end_delta[i] = y_new[i] - raw_end[i]

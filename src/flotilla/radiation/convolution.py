@@ -1,11 +1,13 @@
-"""Radiation memory force by direct convolution over the velocity history (reference method).
+"""Radiation memory force by convolution over the velocity history.
 
 ``mu(t) = int_0^Tc K(tau) nu(t - tau) d tau``, the memory term of the Cummins equation, for the
 6N generalised velocities ``nu`` (the radiation force is ``-A_inf nu' - mu``).
 
-Discretisation:
+Discretisation (both engines):
 
-- ``K`` is sampled at ``tau_m = m dt``; the velocity history is kept on the same uniform grid
+- ``K`` is sampled at ``tau_m = m dt`` and drops linearly to zero over one more step: one zero
+  sample is appended at ``Tc + dt`` (a continuous kernel; the trapezoid then gives the last
+  stored sample its full weight). The velocity history is kept on the same uniform grid
   ``t_j = j dt`` in a ring buffer, filled after every accepted integrator step from the step's
   cubic Hermite interpolant of the velocity (values and accelerations at both ends), so the
   integrator's step size and the history grid are independent.
@@ -15,17 +17,48 @@ Discretisation:
   ``t - t_J + m dt`` use the stored samples with ``K`` linearly interpolated at the shifted lags
   (trapezoid). The velocity before t = 0 is zero (the bodies start from rest history).
 - Accuracy needs ``t - t_J`` small compared with the shortest period of interest, which is why
-  the simulation limits the step to a few ``dt`` when this method is used.
+  the simulation limits the step to :data:`MAX_STEP_SAMPLES` kernel steps with this method.
+
+:class:`ConvolutionMemory` evaluates this sum directly (the numpy reference, O(entries x lags)
+per evaluation). The compiled engine evaluates *the same sum*, rearranged
+(:func:`convolution_arrays`, :func:`memory_integral_kernel`):
+
+- **Near part**, lags below ``P = block + ahead`` samples: the direct sum above on the kernel
+  truncated there (its samples from P on set to zero), once per step at four fractions of the
+  step and interpolated to the stages (:func:`history_cache_kernel`).
+- **Far part**, lags from P on: it only needs velocities at least ``P - ahead`` samples old,
+  and, with the kernel linear between its samples, it is *exactly* the linear interpolation in
+  ``t`` of the grid sequence ``G_n = dt sum_{l >= P} K_l x_{n-l}`` (``x_j = nu_j``, half weight
+  on ``x_0``, the trapezoid's end). ``G`` is computed ahead, a block of ``block`` samples at a
+  time, by uniformly partitioned overlap-save FFT convolution (a frequency-domain delay line of
+  the input blocks' spectra; Stockham 1966, Wefers 2015): ``O(entries x lags / block)`` per
+  sample instead of ``O(entries x lags)`` per evaluation. ``ahead`` covers the longest step, so
+  the blocks a step reads are always complete (:func:`advance_far_field`). The lags are
+  partitioned non-uniformly (Gardner 1995): short blocks for the lags just past P, blocks a
+  constant ratio longer further out (:func:`far_levels`), each level an overlap-save
+  convolution of its own, which brings the work per sample to
+  ``O(entries x (ratio - 1) x levels)``, ``levels ~ log(lags / P) / log(ratio)``.
+
+The two agree with the direct sum to rounding (1e-12 relative, tests/radiation/
+test_partitioned_convolution.py). The first block and the ratio are chosen by
+:func:`choose_partition` to minimise the operation count per sample. FFTs inside numba come from rocket-fft (pocketfft, the library
+numpy and scipy use).
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
+import rocket_fft  # noqa: F401  (registers numpy.fft for numba: the far part's FFTs)
 from numba import njit
+
+MAX_STEP_SAMPLES = 4
+"""With convolution radiation, the integrator step is limited to this many kernel steps."""
 
 
 class ConvolutionMemory:
-    """Mutable history and evaluation of the memory integral.
+    """Mutable history and direct evaluation of the memory integral (the reference).
 
     Parameters
     ----------
@@ -36,17 +69,17 @@ class ConvolutionMemory:
 
     def __init__(self, kernel: np.ndarray, dt: float, max_step: float | None = None):
         kernel = np.asarray(kernel, dtype=float)
-        self.n_lag, self.n = kernel.shape[0], kernel.shape[1]
-        # one zero sample past the cut-off, so that interpolated lags reach the last sample
-        self.kernel = np.concatenate([kernel, np.zeros((1, self.n, self.n))], axis=0)
+        n = kernel.shape[1]
+        # the zero sample at Tc + dt (part of the kernel, see the module docstring) and one more
+        # past it, so that interpolated lags reach the last sample
+        self.kernel = np.concatenate([kernel, np.zeros((2, n, n))], axis=0)
+        self.n_lag, self.n = kernel.shape[0] + 1, n
         self.dt = float(dt)
         # samples written by one step must not overwrite those still needed inside it
         ahead = 4 if max_step is None or not np.isfinite(max_step) else int(np.ceil(max_step / dt)) + 4
         self.capacity = self.n_lag + ahead
         self.history = np.zeros((self.capacity, self.n))
         self.count = 0                     # number of grid samples stored (indices 0 .. count-1)
-        self._weights_cache: dict[int, np.ndarray] = {}
-
     # -- history ----------------------------------------------------------------------------
     def start(self, velocity0: np.ndarray) -> None:
         """Reset the history with the velocity at t = 0."""
@@ -113,17 +146,37 @@ class ConvolutionMemory:
 
 
 # -- compiled kernels ---------------------------------------------------------------------------
-# The same scheme as ConvolutionMemory, over the significant entries only: ``rows``, ``cols``
-# (n_e,) and ``kernels`` (n_e, n_lag + 1) with a zero sample appended; ``history`` is the ring
-# buffer (capacity, n) and ``count`` a one-element array holding the number of stored samples.
+
+ConvolutionArrays = namedtuple("ConvolutionArrays", [
+    "rows", "cols", "near", "time_step", "ahead", "input_columns", "output_rows",
+    "level_block", "level_start", "level_parts", "level_spectra", "level_inputs",
+    "spectra", "inputs", "values", "state",
+])
+"""The compiled convolution (:func:`convolution_arrays`). E significant entries ``(rows[e],
+cols[e])``; ``near`` (E, P + 2) their kernels [SI] on lags 0 .. P - 1, then two zeros (the
+near part); ``time_step`` dt [s]; ``ahead`` (:data:`FAR_AHEAD`); ``input_columns``,
+``output_rows`` the velocities and forces that occur.
+
+Far part: ``n_levels`` levels (0: none), level v with blocks of ``level_block[v]`` samples
+for the lags ``level_start[v]`` .. ``+ level_parts[v] * level_block[v] - 1`` (``level_start[v]
+= level_block[v] + ahead``; the levels tile the lags from P to the kernel's end, blocks
+growing by a constant ratio: non-uniform partitioning, Gardner 1995). Flat, so that one type
+serves any number of levels: ``spectra`` complex, at ``level_spectra[v]`` the (Q, E, block + 1)
+array of ``dt`` times the FFT (length 2 block) of each partition (zero-padded). Mutable run
+state, fresh from each :func:`convolution_arrays`: ``inputs`` complex, at ``level_inputs[v]``
+the ring (Q, n, block + 1) of the spectra of the last Q input windows; ``values``
+(n_levels, n_values, n) the rings of each level's ``G_n`` [N, N m]; ``state`` (n_levels,) int
+the next block of each level."""
+
 
 def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, reference: np.ndarray | None = None
                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rows, columns and padded kernels of the non-zero entries of ``kernel`` whose peak exceeds
+    """Rows, columns and kernels of the non-zero entries of ``kernel`` whose peak exceeds
     ``threshold`` times ``sqrt(peak_kk peak_jj)`` of the full kernels ``reference`` (default:
     ``kernel`` itself; see ``retardation.significant_entries``). Pass the full kernels when
     ``kernel`` holds only the entries a state-space fit left over: their own diagonal may be
-    zero, which would otherwise drop every left-over coupling entry."""
+    zero, which would otherwise drop every left-over coupling entry. The kernels (E, n_lag + 2)
+    end with the zero sample at Tc + dt and one more zero (as :class:`ConvolutionMemory`)."""
     from .retardation import significant_entries
     peak = np.abs(kernel).max(axis=0)
     if threshold > 0:
@@ -132,9 +185,207 @@ def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, refe
     else:
         mask = peak > 0
     rows, cols = np.nonzero(mask)
-    padded = np.zeros((len(rows), kernel.shape[0] + 1))
-    padded[:, :-1] = kernel[:, rows, cols].T
+    padded = np.zeros((len(rows), kernel.shape[0] + 2))
+    padded[:, :-2] = kernel[:, rows, cols].T
     return rows.astype(np.int64), cols.astype(np.int64), padded
+
+
+FAR_AHEAD = MAX_STEP_SAMPLES + 3
+"""Samples the far part is computed ahead of the stored history: a step of up to
+:data:`MAX_STEP_SAMPLES` kernel steps reads ``G`` up to that many samples + 2 past the last
+stored sample (see :func:`advance_far_field`)."""
+
+
+def far_levels(n_lag: int, first_block: int, ratio: int, ahead: int = FAR_AHEAD) -> list[tuple[int, int, int]]:
+    """(block, start lag, partitions) of each far level for a kernel of ``n_lag`` samples: the
+    first level starts at ``first_block + ahead`` with blocks of ``first_block``; each level
+    covers ``ratio - 1`` of its blocks, up to where the next level (blocks ``ratio`` times
+    longer) may start, and the last one reaches the kernel's end. Empty for ``first_block`` 0."""
+    levels = []
+    block = first_block
+    start = block + ahead
+    while block and start < n_lag:
+        parts = -(-(n_lag - start) // block)
+        if ratio > 1:
+            parts = min(parts, ratio - 1)
+        levels.append((block, start, parts))
+        start += parts * block
+        block *= ratio
+    return levels
+
+
+def _cost(n_lag, n_entries, n_inputs, first_block, ratio, ahead=FAR_AHEAD):
+    """Operation count per history sample (the model of :func:`choose_partition`)."""
+    if first_block == 0:
+        return 3.0 * n_lag * n_entries
+    total = 3.0 * (first_block + ahead) * n_entries
+    for block, _, parts in far_levels(n_lag, first_block, ratio, ahead):
+        total += n_entries * 4.0 * parts * (block + 1) / block + 2 * n_inputs * 10.0 * np.log2(2 * block)
+    return total
+
+
+def choose_partition(n_lag: int, n_entries: int, n_inputs: int, ahead: int = FAR_AHEAD) -> tuple[int, int]:
+    """First block (samples, a power of two; 0: no far part) and growth ratio of the far
+    levels that minimise the operation count per history sample. Per sample and entry: the
+    near part's four interpolated sums over ``block + ahead`` lags per step of ~4 samples (~3
+    flops a lag), each level's ``Q (block + 1) / block`` complex multiply-adds (~4 flops); per
+    input and output, two FFTs of length ``2 block`` per block (~5 log2 flops a sample)."""
+    options = [(0, 1)] + [(2 ** p, r) for p in range(3, 11) for r in (2, 4, 8)
+                          if 2 ** p + ahead < n_lag]
+    return min(options, key=lambda o: _cost(n_lag, n_entries, n_inputs, o[0], o[1], ahead))
+
+
+def convolution_arrays(kernel: np.ndarray, dt: float, *, threshold: float = 1e-3,
+                       reference: np.ndarray | None = None, first_block: int | None = None,
+                       ratio: int | None = None) -> ConvolutionArrays:
+    """The compiled convolution of ``kernel`` (n_lag, n, n) at spacing ``dt`` [s]: significant
+    entries as :func:`significant_kernel_entries`, split into the near and far parts (module
+    docstring); far levels of :func:`far_levels` (default block and ratio from
+    :func:`choose_partition`; ``first_block`` 0: all near; ``ratio`` 1: one uniform level)."""
+    n = kernel.shape[1]
+    rows, cols, padded = significant_kernel_entries(kernel, threshold, reference)
+    n_e = len(rows)
+    n_lag = padded.shape[1] - 1            # real samples, the zero at Tc + dt included
+    inputs_used = np.unique(cols)
+    chosen = choose_partition(n_lag, n_e, len(inputs_used))
+    first_block = chosen[0] if first_block is None else first_block
+    ratio = (chosen[1] if chosen[0] else 2) if ratio is None else ratio
+    ahead = FAR_AHEAD
+    levels = far_levels(n_lag, first_block, ratio, ahead) if n_e else []
+    split = levels[0][1] if levels else n_lag
+    near = np.zeros((n_e, split + 2))
+    near[:, :split] = padded[:, :split]
+    spectra, spectra_at, inputs_at = [], [], []
+    size_spectra = size_inputs = 0
+    for block, start, parts in levels:
+        chunk = np.zeros((n_e, parts * block))
+        stop = min(n_lag, start + parts * block)
+        chunk[:, :stop - start] = padded[:, start:stop]
+        chunk = chunk.reshape(n_e, parts, block).transpose(1, 0, 2)
+        spectra.append((dt * np.fft.rfft(chunk, 2 * block, axis=-1)).ravel())
+        spectra_at.append(size_spectra)
+        inputs_at.append(size_inputs)
+        size_spectra += spectra[-1].size
+        size_inputs += parts * n * (block + 1)
+    n_values = 2 * (max(b for b, _, _ in levels) + ahead) + 8 if levels else 1
+    i8 = lambda values: np.array(values, dtype=np.int64)  # noqa: E731
+    return ConvolutionArrays(
+        rows=rows, cols=cols, near=near, time_step=float(dt), ahead=int(ahead),
+        input_columns=inputs_used.astype(np.int64), output_rows=np.unique(rows).astype(np.int64),
+        level_block=i8([b for b, _, _ in levels]), level_start=i8([s for _, s, _ in levels]),
+        level_parts=i8([q for _, _, q in levels]), level_spectra=i8(spectra_at), level_inputs=i8(inputs_at),
+        spectra=np.concatenate(spectra) if spectra else np.zeros(0, dtype=complex),
+        inputs=np.zeros(size_inputs, dtype=complex),
+        values=np.zeros((len(levels), n_values, n)),
+        state=np.zeros(len(levels), dtype=np.int64))
+
+
+def history_rows(conv: ConvolutionArrays, n_lag: int, max_step: float) -> int:
+    """Rows of the ring buffer of velocities for a kernel of ``n_lag`` samples and steps up to
+    ``max_step`` [s]: the kernel, the step, and the far part's input windows (with room for
+    :func:`restart_far_field` on a full buffer)."""
+    windows = max([(q + 5) * b + conv.ahead for b, q in zip(conv.level_block, conv.level_parts)], default=0)
+    return n_lag + 2 + int(np.ceil(max_step / conv.time_step)) + 4 + int(windows)
+
+
+@njit(cache=True)
+def _ring(c, size):
+    return ((c % size) + size) % size
+
+
+@njit(cache=True)
+def _advance_level(conv, v, history, count, window, total):
+    """Every block of level v whose inputs are stored: block b (samples ``b block`` ..
+    ``+ block - 1``) needs the velocities up to ``b block - ahead - 1``. Overlap-save: the
+    window spectrum W_c (samples ``c block - ahead - block`` .. ``+ 2 block - 1``) is formed once,
+    for c = b - 1; block b is the second half of ``IFFT(sum_q W_(b-q-1) H_q)``."""
+    ahead, spectra, inputs, values, state = conv.ahead, conv.spectra, conv.inputs, conv.values, conv.state
+    rows, cols, input_columns, output_rows = conv.rows, conv.cols, conv.input_columns, conv.output_rows
+    block, n_part = conv.level_block[v], conv.level_parts[v]
+    h0, w0 = conv.level_spectra[v], conv.level_inputs[v]
+    n, n_e, n_f = history.shape[1], rows.shape[0], block + 1
+    capacity = history.shape[0]
+    n_values = values.shape[1]
+    while count[0] >= state[v] * block - ahead:
+        b = state[v]
+        slot = _ring(b - 1, n_part)
+        first = (b - 1) * block - ahead - block
+        for j in input_columns:
+            for i in range(2 * block):
+                s = first + i
+                if s < 0:
+                    window[i] = 0.0
+                else:
+                    x = history[s % capacity, j]
+                    window[i] = 0.5 * x if s == 0 else x
+            spectrum = np.fft.rfft(window[:2 * block])
+            at = w0 + (slot * n + j) * n_f
+            for f in range(n_f):
+                inputs[at + f] = spectrum[f]
+        for r in output_rows:
+            for f in range(n_f):
+                total[r, f] = 0.0
+        for q in range(n_part):
+            w_at = w0 + _ring(b - q - 1, n_part) * n * n_f
+            h_at = h0 + q * n_e * n_f
+            for e in range(n_e):
+                r = rows[e]
+                wc = w_at + cols[e] * n_f
+                he = h_at + e * n_f
+                for f in range(n_f):
+                    total[r, f] += inputs[wc + f] * spectra[he + f]
+        for r in output_rows:
+            out = np.fft.irfft(total[r, :n_f], 2 * block)
+            for i in range(block):
+                values[v, (b * block + i) % n_values, r] = out[block + i]
+        state[v] = b + 1
+
+
+@njit(cache=True)
+def advance_far_field(conv, history, count):
+    """Compute every far block, of every level, whose inputs are stored (:func:`_advance_level`)."""
+    n_levels = conv.level_block.shape[0]
+    if n_levels == 0:
+        return
+    largest = 0
+    for v in range(n_levels):
+        largest = max(largest, conv.level_block[v])
+    window = np.empty(2 * largest)
+    total = np.zeros((history.shape[1], largest + 1), dtype=np.complex128)
+    for v in range(n_levels):
+        if count[0] >= conv.state[v] * conv.level_block[v] - conv.ahead:
+            _advance_level(conv, v, history, count, window, total)
+
+
+@njit(cache=True)
+def restart_far_field(conv, history, count):
+    """Recompute the far part from the stored history (at the start of a run, count = 1; or
+    after the history was set by hand). The blocks a step can read are complete when the ring
+    buffer holds ``(Q + 5) block + ahead`` samples of every level (:func:`history_rows`)."""
+    conv.inputs[:] = 0.0
+    conv.values[:] = 0.0
+    for v in range(conv.level_block.shape[0]):
+        last = (count[0] + conv.ahead) // conv.level_block[v]
+        conv.state[v] = max(0, last - conv.level_parts[v] - 2)
+    advance_far_field(conv, history, count)
+
+
+@njit(cache=True)
+def _far_part(conv, j_last, delta, out):
+    """Add the far part at ``t = t_J + delta``: each level's ``G`` interpolated linearly (exact,
+    see the module docstring)."""
+    values, output_rows, dt = conv.values, conv.output_rows, conv.time_step
+    n_levels, n_values = values.shape[0], values.shape[1]
+    if n_levels == 0:
+        return
+    x = delta / dt
+    i0 = int(np.floor(x))
+    f = x - i0
+    a = (j_last + i0) % n_values
+    b = (j_last + i0 + 1) % n_values
+    for v in range(n_levels):
+        for r in output_rows:
+            out[r] += (1.0 - f) * values[v, a, r] + f * values[v, b, r]
 
 
 @njit(cache=True)
@@ -217,36 +468,42 @@ def _last_sample(dt, count, t):
 
 
 @njit(cache=True)
-def memory_integral_kernel(rows, cols, kernels, dt, history, count, t, velocity, out):
-    """Compiled :meth:`ConvolutionMemory.integral`; writes ``mu`` (n,) into ``out``."""
+def memory_integral_kernel(conv, history, count, t, velocity, out):
+    """Compiled :meth:`ConvolutionMemory.integral` (near part directly, far part from ``G``);
+    writes ``mu`` (n,) into ``out``."""
+    rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
     out[:] = 0.0
     j_last, delta = _last_sample(dt, count, t)
-    _recent_part(rows, cols, kernels, dt, history, j_last, delta, velocity, out)
-    _history_part(rows, cols, kernels, dt, history, j_last, delta, out)
+    _recent_part(rows, cols, near, dt, history, j_last, delta, velocity, out)
+    _history_part(rows, cols, near, dt, history, j_last, delta, out)
+    _far_part(conv, j_last, delta, out)
 
 
 @njit(cache=True)
-def history_cache_kernel(rows, cols, kernels, dt, history, count, t0, h, cache):
-    """Once per attempted step [t0, t0 + h]: the stored-history part of the memory integral at
-    the fractions 0, 1/3, 2/3, 1 of the step, ``cache`` (4, n). The samples do not change during
-    the step, and the history part is a smooth function of the stage time (the kernel is
-    continuous), so the stages interpolate it with the cubic through these points
+def history_cache_kernel(conv, history, count, t0, h, cache):
+    """Once per attempted step [t0, t0 + h]: the near part's stored-history sum at the
+    fractions 0, 1/3, 2/3, 1 of the step, ``cache`` (4, n). The samples do not change during
+    the step, and that sum is a smooth function of the stage time (the kernel is continuous),
+    so the stages interpolate it with the cubic through these points
     (:func:`memory_integral_cached`) instead of convolving again: half the work of the 8 stages.
     The direct evaluation interpolates K linearly between its samples, so as a function of the
     stage time it is piecewise linear with kinks every dt; the cubic follows the smooth exact
     convolution instead. Both are within the scheme's own discretisation error, of order
     (w_max dt)^2 / 8 (2e-3 of the memory force for w_max = 2.5 rad/s, dt = 0.05 s); whole runs
     with and without the cache agree to 1e-5 in the motions (tests/dynamics/test_compiled.py).
+    The far part is not cached: its linear interpolation of ``G`` is exact and costs O(n).
     """
+    rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
     j_last, delta = _last_sample(dt, count, t0)
     for k in range(4):
         cache[k, :] = 0.0
-        _history_part(rows, cols, kernels, dt, history, j_last, delta + k * h / 3.0, cache[k])
+        _history_part(rows, cols, near, dt, history, j_last, delta + k * h / 3.0, cache[k])
 
 
 @njit(cache=True)
-def memory_integral_cached(rows, cols, kernels, dt, history, count, t0, h, cache, t, velocity, out):
+def memory_integral_cached(conv, history, count, t0, h, cache, t, velocity, out):
     """Memory integral at a stage time t in [t0, t0 + h] from the step's history cache."""
+    rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
     j_last, delta0 = _last_sample(dt, count, t0)
     s = (t - t0) / h if h > 0.0 else 0.0
     a, b = s - 1.0 / 3.0, s - 2.0 / 3.0
@@ -256,12 +513,15 @@ def memory_integral_cached(rows, cols, kernels, dt, history, count, t0, h, cache
     l3 = 4.5 * s * a * b
     for i in range(out.shape[0]):
         out[i] = l0 * cache[0, i] + l1 * cache[1, i] + l2 * cache[2, i] + l3 * cache[3, i]
-    _recent_part(rows, cols, kernels, dt, history, j_last, delta0 + (t - t0), velocity, out)
+    _recent_part(rows, cols, near, dt, history, j_last, delta0 + (t - t0), velocity, out)
+    _far_part(conv, j_last, delta0 + (t - t0), out)
 
 
 @njit(cache=True)
-def append_history_kernel(dt, history, count, t0, v0, a0, t1, v1, a1):
-    """Compiled :meth:`ConvolutionMemory.append_step` (Hermite cubic over the step)."""
+def append_history_kernel(conv, history, count, t0, v0, a0, t1, v1, a1):
+    """Compiled :meth:`ConvolutionMemory.append_step` (Hermite cubic over the step), then the
+    far part's blocks that the new samples complete (:func:`advance_far_field`)."""
+    dt = conv.time_step
     capacity = history.shape[0]
     h = t1 - t0
     first = count[0]
@@ -278,3 +538,4 @@ def append_history_kernel(dt, history, count, t0, v0, a0, t1, v1, a1):
             history[row, i] = h00 * v0[i] + h10 * h * a0[i] + h01 * v1[i] + h11 * h * a1[i]
     if last + 1 > count[0]:
         count[0] = last + 1
+    advance_far_field(conv, history, count)
