@@ -46,6 +46,9 @@ def build(name: str, radiation: str, duration: float):
     elif name == "iea15":
         import iea15_semi
         data = iea15_semi.case(duration, radiation)
+    elif name.startswith("grid"):                # grid8, grid16: hinged modules with full interaction
+        import module_grid
+        data = module_grid.case(int(name[4:]), True, radiation, duration)
     else:
         import triple_hinged
         data = triple_hinged.case(duration, radiation)
@@ -161,7 +164,7 @@ def timed(label, calls, function, *args):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--case", default="cuboid", choices=["cuboid", "iea15", "triple"])
+    parser.add_argument("--case", default="cuboid", choices=["cuboid", "iea15", "triple", "grid4", "grid8", "grid16"])
     parser.add_argument("--radiation", default="state_space", choices=["state_space", "convolution"])
     parser.add_argument("--calls", type=int, default=100_000)
     parser.add_argument("--duration", type=float, default=300.0)

@@ -41,7 +41,7 @@ def _envelope(lu):
 
 def _schur(lu, J, right, solution):
     rows, n = J.shape
-    return schur_solve(lu, _envelope(lu), J, right, np.empty((rows, n)), np.empty((rows, rows)),
+    return schur_solve(lu, _envelope(lu), J, right, np.empty((n, rows)), np.empty((rows, rows)),
                        np.zeros((2, rows), dtype=np.int64), np.zeros((rows, n), dtype=np.int64),
                        np.zeros(rows, dtype=np.int64), solution)
 

@@ -63,7 +63,7 @@ Workspace = namedtuple("Workspace", [
 rows: position (B, 3), rotation (B, 3, 3), velocity (B, 6), forces (B, 6, N_SOURCES), mu (n,),
 tensions (n_springs,), line_tension (n_lines, 2), excitation, applied, acceleration (n,),
 inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; right, solution
-(n + m,); J (m, n), Q, phi, multipliers (m,); X (m, n), S (m, m) of the Schur complement
+(n + m,); J (m, n), Q, phi, multipliers (m,); X (n, m), S (m, m) of the Schur complement
 (``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor (fixed, set by
 :func:`new_workspace`), s_bounds (2, m) int that of S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
 of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
@@ -133,7 +133,7 @@ def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int,
         forces=np.zeros((b, 6, N_SOURCES)), mu=np.zeros(n), tensions=np.zeros(n_springs),
         line_tension=np.zeros((n_lines, 2)), excitation=np.zeros(n), applied=np.zeros(n), acceleration=np.zeros(n),
         inertia_global=np.zeros((b, 3, 3)), matrix=np.zeros((n, n)), right=np.zeros(n + m), solution=np.zeros(n + m),
-        J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((m, n)),
+        J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((n, m)),
         S=np.zeros((m, m)), bounds=bounds, s_bounds=np.zeros((2, m), dtype=np.int64),
         columns=np.zeros((m, n), dtype=np.int64), counts=np.zeros(m, dtype=np.int64),
         no_step=np.zeros(3), no_cache=np.zeros((4, n)))

@@ -16,7 +16,7 @@ its fixed pattern, :func:`structural_envelope`), so they skip exact zeros only a
 for a block-diagonal ``M``, with the same result as the full loops.
 
 With joints the augmented system ``[M -J^T; J 0] (a, lambda) = (r, c)`` is solved by the Schur
-complement (:func:`schur_solve`): ``X = M^-1 J^T``, ``S = J X`` (m x m, positive real for
+complement (:func:`schur_solve`): ``X = M^-1 J^T`` (all m columns at once, :func:`lu_solve_many`), ``S = J X`` (m x m, positive real for
 independent constraints), ``S lambda = c - J M^-1 r``, ``a = M^-1 r + X lambda``; ``S = J X``
 runs over the non-zero columns of each row of ``J`` (a joint touches at most 12 DOFs).
 
@@ -105,30 +105,57 @@ def lu_solve(lu, bounds, b):
 
 
 @njit(cache=True)
+def lu_solve_many(lu, bounds, X):
+    """Overwrite ``X`` (n, r) with the solution of ``L U X = X`` for its r columns at once (as
+    :func:`lu_solve` column by column): each step updates a whole row of ``X``, contiguous, so
+    the updates vectorise across the right-hand sides."""
+    n, r = X.shape
+    for i in range(1, n):
+        for k in range(bounds[0, i], i):
+            factor = lu[i, k]
+            if factor != 0.0:
+                for c in range(r):
+                    X[i, c] -= factor * X[k, c]
+    for i in range(n - 1, -1, -1):
+        for k in range(i + 1, bounds[1, i] + 1):
+            factor = lu[i, k]
+            if factor != 0.0:
+                for c in range(r):
+                    X[i, c] -= factor * X[k, c]
+        inverse = 1.0 / lu[i, i]
+        for c in range(r):
+            X[i, c] *= inverse
+
+
+@njit(cache=True)
 def schur_solve(lu, bounds, J, right, X, S, s_bounds, columns, counts, solution):
     """Solve ``[M -J^T; J 0] (a, lambda) = right`` with ``M = lu`` factored (:func:`lu_factor`,
-    envelope ``bounds``), J (m, n), right (n + m,); X (m, n), S (m, m), s_bounds (2, m),
-    columns (m, n) int and counts (m,) int are work arrays (on return ``X[r] = M^-1 J[r]``, S the
-    factored Schur complement ``J M^-1 J^T``, ``columns[r, :counts[r]]`` the non-zero columns of
-    ``J[r]``). ``solution`` (n + m,) receives (a, lambda). Returns False, with ``solution``
-    undefined, if S has a pivot that is not positive (dependent constraints)."""
+    envelope ``bounds``), J (m, n), right (n + m,); X (n, m), S (m, m), s_bounds (2, m),
+    columns (m, n) int and counts (m,) int are work arrays (on return ``X = M^-1 J^T``
+    (:func:`lu_solve_many`), S the factored Schur complement ``J M^-1 J^T``,
+    ``columns[r, :counts[r]]`` the non-zero columns of ``J[r]``). ``solution`` (n + m,)
+    receives (a, lambda). Returns False, with ``solution`` undefined, if S has a pivot that is
+    not positive (dependent constraints)."""
     rows, n = J.shape
+    for k in range(n):
+        for r in range(rows):
+            X[k, r] = J[r, k]
     for r in range(rows):
         count = 0
         for k in range(n):
-            X[r, k] = J[r, k]
             if J[r, k] != 0.0:
                 columns[r, count] = k
                 count += 1
         counts[r] = count
-        lu_solve(lu, bounds, X[r])
+    lu_solve_many(lu, bounds, X)
     for i in range(rows):
         for j in range(rows):
-            acc = 0.0
-            for c in range(counts[i]):
-                k = columns[i, c]
-                acc += J[i, k] * X[j, k]
-            S[i, j] = acc
+            S[i, j] = 0.0
+        for c in range(counts[i]):
+            k = columns[i, c]
+            factor = J[i, k]
+            for j in range(rows):
+                S[i, j] += factor * X[k, j]
     a = solution[:n]
     lam = solution[n:]
     for k in range(n):
@@ -144,7 +171,9 @@ def schur_solve(lu, bounds, J, right, X, S, s_bounds, columns, counts, solution)
         return False
     lu_envelope(S, s_bounds)
     lu_solve(S, s_bounds, lam)
-    for r in range(rows):
-        for k in range(n):
-            a[k] += X[r, k] * lam[r]
+    for k in range(n):
+        acc = a[k]
+        for r in range(rows):
+            acc += X[k, r] * lam[r]
+        a[k] = acc
     return True

@@ -150,7 +150,7 @@ class ConvolutionMemory:
 ConvolutionArrays = namedtuple("ConvolutionArrays", [
     "rows", "cols", "near", "time_step", "ahead", "input_columns", "output_rows",
     "level_block", "level_start", "level_parts", "level_spectra", "level_inputs",
-    "spectra", "inputs", "values", "state",
+    "spectra_re", "spectra_im", "inputs_re", "inputs_im", "values", "state", "total_re", "total_im",
 ])
 """The compiled convolution (:func:`convolution_arrays`). E significant entries ``(rows[e],
 cols[e])``; ``near`` (E, P + 2) their kernels [SI] on lags 0 .. P - 1, then two zeros (the
@@ -161,12 +161,14 @@ Far part: ``n_levels`` levels (0: none), level v with blocks of ``level_block[v]
 for the lags ``level_start[v]`` .. ``+ level_parts[v] * level_block[v] - 1`` (``level_start[v]
 = level_block[v] + ahead``; the levels tile the lags from P to the kernel's end, blocks
 growing by a constant ratio: non-uniform partitioning, Gardner 1995). Flat, so that one type
-serves any number of levels: ``spectra`` complex, at ``level_spectra[v]`` the (Q, E, block + 1)
-array of ``dt`` times the FFT (length 2 block) of each partition (zero-padded). Mutable run
-state, fresh from each :func:`convolution_arrays`: ``inputs`` complex, at ``level_inputs[v]``
-the ring (Q, n, block + 1) of the spectra of the last Q input windows; ``values``
+serves any number of levels: ``spectra_re``, ``spectra_im`` (real and imaginary parts), at
+``level_spectra[v]`` the (Q, E, block + 1) array of ``dt`` times the FFT (length 2 block) of
+each partition (zero-padded). Mutable run state, fresh from each :func:`convolution_arrays`:
+``inputs_re``, ``inputs_im``, at ``level_inputs[v]`` the ring (Q, n, block + 1) of the
+spectra of the last Q input windows; ``values``
 (n_levels, n_values, n) the rings of each level's ``G_n`` [N, N m]; ``state`` (n_levels,) int
-the next block of each level."""
+the next block of each level; ``total_re``, ``total_im`` (n, largest block + 1) scratch of
+:func:`advance_far_field` (allocated once: zeroing them per call cost more than the blocks)."""
 
 
 def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, reference: np.ndarray | None = None
@@ -267,17 +269,20 @@ def convolution_arrays(kernel: np.ndarray, dt: float, *, threshold: float = 1e-3
         inputs_at.append(size_inputs)
         size_spectra += spectra[-1].size
         size_inputs += parts * n * (block + 1)
-    n_values = 2 * (max(b for b, _, _ in levels) + ahead) + 8 if levels else 1
+    spectra = np.concatenate(spectra) if spectra else np.zeros(0, dtype=complex)
+    largest = max((b for b, _, _ in levels), default=0)
+    n_values = 2 * (largest + ahead) + 8 if levels else 1
     i8 = lambda values: np.array(values, dtype=np.int64)  # noqa: E731
     return ConvolutionArrays(
         rows=rows, cols=cols, near=near, time_step=float(dt), ahead=int(ahead),
         input_columns=inputs_used.astype(np.int64), output_rows=np.unique(rows).astype(np.int64),
         level_block=i8([b for b, _, _ in levels]), level_start=i8([s for _, s, _ in levels]),
         level_parts=i8([q for _, _, q in levels]), level_spectra=i8(spectra_at), level_inputs=i8(inputs_at),
-        spectra=np.concatenate(spectra) if spectra else np.zeros(0, dtype=complex),
-        inputs=np.zeros(size_inputs, dtype=complex),
+        spectra_re=np.ascontiguousarray(spectra.real), spectra_im=np.ascontiguousarray(spectra.imag),
+        inputs_re=np.zeros(size_inputs), inputs_im=np.zeros(size_inputs),
         values=np.zeros((len(levels), n_values, n)),
-        state=np.zeros(len(levels), dtype=np.int64))
+        state=np.zeros(len(levels), dtype=np.int64),
+        total_re=np.zeros((n, largest + 1)), total_im=np.zeros((n, largest + 1)))
 
 
 def history_rows(conv: ConvolutionArrays, n_lag: int, max_step: float) -> int:
@@ -294,12 +299,13 @@ def _ring(c, size):
 
 
 @njit(cache=True)
-def _advance_level(conv, v, history, count, window, total):
+def _advance_level(conv, v, history, count, total_re, total_im):
     """Every block of level v whose inputs are stored: block b (samples ``b block`` ..
     ``+ block - 1``) needs the velocities up to ``b block - ahead - 1``. Overlap-save: the
     window spectrum W_c (samples ``c block - ahead - block`` .. ``+ 2 block - 1``) is formed once,
     for c = b - 1; block b is the second half of ``IFFT(sum_q W_(b-q-1) H_q)``."""
-    ahead, spectra, inputs, values, state = conv.ahead, conv.spectra, conv.inputs, conv.values, conv.state
+    ahead, values, state = conv.ahead, conv.values, conv.state
+    spectra_re, spectra_im, inputs_re, inputs_im = conv.spectra_re, conv.spectra_im, conv.inputs_re, conv.inputs_im
     rows, cols, input_columns, output_rows = conv.rows, conv.cols, conv.input_columns, conv.output_rows
     block, n_part = conv.level_block[v], conv.level_parts[v]
     h0, w0 = conv.level_spectra[v], conv.level_inputs[v]
@@ -310,21 +316,29 @@ def _advance_level(conv, v, history, count, window, total):
         b = state[v]
         slot = _ring(b - 1, n_part)
         first = (b - 1) * block - ahead - block
-        for j in input_columns:
+        # every input window in one batched FFT (one call per block: the calls cost more than
+        # the short transforms themselves)
+        windows = np.empty((input_columns.shape[0], 2 * block))
+        for a in range(input_columns.shape[0]):
+            j = input_columns[a]
             for i in range(2 * block):
                 s = first + i
                 if s < 0:
-                    window[i] = 0.0
+                    windows[a, i] = 0.0
                 else:
                     x = history[s % capacity, j]
-                    window[i] = 0.5 * x if s == 0 else x
-            spectrum = np.fft.rfft(window[:2 * block])
-            at = w0 + (slot * n + j) * n_f
+                    windows[a, i] = 0.5 * x if s == 0 else x
+        spectrum = np.fft.rfft(windows)
+        for a in range(input_columns.shape[0]):
+            at = w0 + (slot * n + input_columns[a]) * n_f
             for f in range(n_f):
-                inputs[at + f] = spectrum[f]
+                inputs_re[at + f] = spectrum[a, f].real
+                inputs_im[at + f] = spectrum[a, f].imag
         for r in output_rows:
             for f in range(n_f):
-                total[r, f] = 0.0
+                total_re[r, f] = 0.0
+                total_im[r, f] = 0.0
+        # real and imaginary parts in separate arrays: the products vectorise along f
         for q in range(n_part):
             w_at = w0 + _ring(b - q - 1, n_part) * n * n_f
             h_at = h0 + q * n_e * n_f
@@ -332,12 +346,22 @@ def _advance_level(conv, v, history, count, window, total):
                 r = rows[e]
                 wc = w_at + cols[e] * n_f
                 he = h_at + e * n_f
+                t_re, t_im = total_re[r], total_im[r]
                 for f in range(n_f):
-                    total[r, f] += inputs[wc + f] * spectra[he + f]
-        for r in output_rows:
-            out = np.fft.irfft(total[r, :n_f], 2 * block)
+                    a_re, a_im = inputs_re[wc + f], inputs_im[wc + f]
+                    b_re, b_im = spectra_re[he + f], spectra_im[he + f]
+                    t_re[f] += a_re * b_re - a_im * b_im
+                    t_im[f] += a_re * b_im + a_im * b_re
+        products = np.empty((output_rows.shape[0], n_f), dtype=np.complex128)
+        for a in range(output_rows.shape[0]):
+            r = output_rows[a]
+            for f in range(n_f):
+                products[a, f] = total_re[r, f] + 1j * total_im[r, f]
+        out = np.fft.irfft(products, 2 * block)
+        for a in range(output_rows.shape[0]):
+            r = output_rows[a]
             for i in range(block):
-                values[v, (b * block + i) % n_values, r] = out[block + i]
+                values[v, (b * block + i) % n_values, r] = out[a, block + i]
         state[v] = b + 1
 
 
@@ -347,14 +371,10 @@ def advance_far_field(conv, history, count):
     n_levels = conv.level_block.shape[0]
     if n_levels == 0:
         return
-    largest = 0
-    for v in range(n_levels):
-        largest = max(largest, conv.level_block[v])
-    window = np.empty(2 * largest)
-    total = np.zeros((history.shape[1], largest + 1), dtype=np.complex128)
+    total_re, total_im = conv.total_re, conv.total_im
     for v in range(n_levels):
         if count[0] >= conv.state[v] * conv.level_block[v] - conv.ahead:
-            _advance_level(conv, v, history, count, window, total)
+            _advance_level(conv, v, history, count, total_re, total_im)
 
 
 @njit(cache=True)
@@ -362,7 +382,8 @@ def restart_far_field(conv, history, count):
     """Recompute the far part from the stored history (at the start of a run, count = 1; or
     after the history was set by hand). The blocks a step can read are complete when the ring
     buffer holds ``(Q + 5) block + ahead`` samples of every level (:func:`history_rows`)."""
-    conv.inputs[:] = 0.0
+    conv.inputs_re[:] = 0.0
+    conv.inputs_im[:] = 0.0
     conv.values[:] = 0.0
     for v in range(conv.level_block.shape[0]):
         last = (count[0] + conv.ahead) // conv.level_block[v]
