@@ -387,3 +387,38 @@ def test_fit_cache(tmp_path, monkeypatch):
     np.testing.assert_array_equal(again.state_diagonal, first.state_diagonal)
     fit_radiation(t, K, w, tolerance=0.02)
     assert len(list((tmp_path / "state_space").glob("*.pkl"))) == 2
+
+
+def test_bodies_without_interaction_are_fitted_block_by_block(cuboid, monkeypatch):
+    """Three identical bodies without interaction (block-diagonal kernels): one 6-DOF fit,
+    reused for every body; the realisation is block-diagonal and each block's frequency
+    response is the single body's, exactly; nothing realised or convolved between bodies."""
+    import flotilla.radiation.state_space as module
+    calls = []
+    original = module._fit_radiation
+    monkeypatch.setattr(module, "_fit_radiation", lambda *a: calls.append(1) or original(*a))
+    n_body = 3
+    K = np.zeros((len(cuboid.t), 6 * n_body, 6 * n_body))
+    big = lambda a: np.kron(np.eye(n_body), np.ones((6, 6)))[None] * np.tile(a, (1, n_body, n_body))  # noqa: E731
+    K[:] = big(cuboid.K)
+    db = cuboid.db
+    ss = fit_radiation(cuboid.t, K, db.omega, big(db.added_mass), big(db.radiation_damping),
+                       big(db.added_mass_infinite[None])[0], tolerance=TOLERANCE)
+    assert len(calls) == 1
+    assert ss.n_states == n_body * cuboid.ss.n_states
+    omega = np.linspace(0.05, 3.0, 60)
+    single = frequency_response(cuboid.ss, omega)
+    response = frequency_response(ss, omega)
+    for b in range(n_body):
+        block = slice(6 * b, 6 * b + 6)
+        np.testing.assert_allclose(response[:, block, block], single, rtol=1e-12, atol=1e-12 * np.abs(single).max())
+        np.testing.assert_array_equal(ss.orders[block, block], cuboid.ss.orders)
+        np.testing.assert_array_equal(ss.fallback[block, block], cuboid.ss.fallback)
+    between = np.kron(np.eye(n_body), np.ones((6, 6))) == 0
+    assert not response[:, between].any() and not ss.orders[between].any() and not ss.fallback[between].any()
+    assert ss.dropped[between].all() and ss.passivity == cuboid.ss.passivity
+    from flotilla.radiation.state_space import derivative, output
+    rng = np.random.default_rng(2)
+    z, nu = rng.standard_normal(ss.n_states), rng.standard_normal(ss.n)
+    np.testing.assert_allclose(derivative(ss, z, nu), ss.A @ z + ss.B @ nu, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(output(ss, z), ss.C @ z, rtol=1e-12, atol=1e-12)

@@ -175,12 +175,14 @@ AUTO_STATE_SPACE_MAX_BODIES = 4
 def _automatic_radiation_method(db: HydroDatabase | None) -> str:
     """``simulation.radiation: auto``: the method measured better for this kind of model
     (benchmarks/results.md). Up to ``AUTO_STATE_SPACE_MAX_BODIES`` bodies without hydrodynamic
-    coupling between them (one body, or ``interaction: false``): state space, 1.5-5 times faster
-    than convolution. More uncoupled bodies: convolution, because the fit of the whole matrix
-    grows too costly (8 bodies 96 s and 2.5 GB, 16 bodies 348 s and 9.2 GB, measured).
-    Interacting bodies: convolution, since the passive fit realises only a few of their coupling
-    entries (the rest stay convolved), so state space runs no faster and costs a fit of 1-2
-    minutes (docs/theory.md, state-space radiation)."""
+    coupling between them (one body, or ``interaction: false``): state space, about 1.2 times
+    faster than convolution for one body (cuboid, 3-hour sea: 4,200 against 3,600 times real
+    time). More uncoupled bodies: convolution; the two then run at about the same speed (8 to
+    32 hinged modules: within 30 %, either way, the solve of the joints dominating) and
+    convolution needs no fit and has no fit error. Interacting bodies: convolution, since the
+    passive fit realises only a few of their coupling entries (the rest stay convolved), so
+    state space runs no faster and costs a fit of 1-2 minutes (docs/theory.md, state-space
+    radiation)."""
     if db is None or db.n_bodies == 1:
         return "state_space"
     from ..radiation.retardation import significant_entries
@@ -190,7 +192,7 @@ def _automatic_radiation_method(db: HydroDatabase | None) -> str:
     if coupled.any():
         method, why = "convolution", "interacting bodies"
     elif db.n_bodies > AUTO_STATE_SPACE_MAX_BODIES:
-        method, why = "convolution", f"more than {AUTO_STATE_SPACE_MAX_BODIES} bodies: the fit would cost minutes"
+        method, why = "convolution", f"more than {AUTO_STATE_SPACE_MAX_BODIES} bodies: no faster with state space"
     else:
         method, why = "state_space", "no coupling between bodies"
     log.info("radiation: auto -> %s (%s)", method, why)

@@ -43,6 +43,12 @@ One small SISO block per significant kernel entry ``(k, j)``: input ``nu_j``, ou
   data violating reciprocity, e.g. the WAMIT RM3 couplings) cannot be met by a passive model
   and is left to convolution (both entries).
 
+Bodies without hydrodynamic interaction (a kernel with no entry between two bodies) are
+fitted body by body, 6 x 6 blocks put together (:func:`_fit_bodies`): the result is the same
+as the whole-matrix fit would be (every entry, its passivity and its fallback belong to one
+body), identical bodies are fitted once, and a grid of 32 equal modules costs one 6-DOF fit
+(the whole 96 x 96 matrix of 16 such modules took 348 s and 9.2 GB).
+
 A common-denominator MIMO realisation (one set of poles per column, as in the SS_Fitting
 files of OpenFAST) would save some states but couples the accuracy of unrelated entries and
 makes the per-entry fallback impossible.
@@ -970,6 +976,9 @@ def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None
     arguments = (time, kernel, omega, added_mass, damping, added_mass_infinite, tolerance,
                  max_order, vector_fit_order, significance, inactive, reciprocity_tolerance,
                  enforce_passivity, passivity_slack)
+    bodies = _uncoupled_bodies(np.asarray(kernel))
+    if bodies is not None:
+        return _fit_bodies(bodies, arguments)
     path = _cache_path(arguments)
     if path is not None and path.exists():
         try:
@@ -1000,6 +1009,103 @@ def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None
 _CACHE_ENTRIES = 64         # fits kept in the cache folder
 
 
+def _uncoupled_bodies(kernel: np.ndarray) -> list[slice] | None:
+    """The 6-DOF blocks of the bodies when ``kernel`` (n_lag, n, n) has no entry between two
+    bodies (no hydrodynamic interaction) and more than one body; else None."""
+    n = kernel.shape[1]
+    if n <= 6 or n % 6:
+        return None
+    body = np.arange(n) // 6
+    between = body[:, None] != body[None, :]
+    peak = np.abs(kernel).max(axis=0)
+    if np.any(peak[between] != 0.0):
+        return None
+    return [slice(6 * b, 6 * b + 6) for b in range(n // 6)]
+
+
+_OPTION_NAMES = ("tolerance", "max_order", "vector_fit_order", "significance", "inactive",
+                 "reciprocity_tolerance", "enforce_passivity", "passivity_slack")
+
+
+def _fit_bodies(bodies: list[slice], arguments) -> RadiationStateSpace:
+    """Fit each body's 6 x 6 block on its own (the fit of a block-diagonal kernel is
+    block-diagonal: every entry, its passivity and its fallback belong to one body) and put the
+    blocks together. Identical bodies are fitted once (in this call, and across runs through
+    the cache): a grid of 32 equal modules costs one 6-DOF fit, not a 192 x 192 one."""
+    time, kernel, omega, added_mass, damping, added_mass_infinite, *options = arguments
+    started = _time.perf_counter()
+
+    def part(a, s, lead):
+        return None if a is None else np.ascontiguousarray(np.asarray(a)[(slice(None),) * lead + (s, s)])
+
+    fitted: dict[str, RadiationStateSpace] = {}
+    systems = []
+    for s in bodies:
+        block = (time, part(kernel, s, 1), omega, part(added_mass, s, 1),
+                 part(damping, s, 1), part(added_mass_infinite, s, 0))
+        key = _digest(block + tuple(options)).hexdigest()
+        if key not in fitted:
+            fitted[key] = fit_radiation(*block, **dict(zip(_OPTION_NAMES, options)))
+        systems.append(fitted[key])
+    system = _block_diagonal(systems)
+    log.info("radiation state space: %d bodies without interaction, fitted as %d distinct 6-DOF blocks",
+             len(bodies), len(fitted))
+    _report(system, _time.perf_counter() - started)
+    return system
+
+
+def _block_diagonal(systems: list[RadiationStateSpace]) -> RadiationStateSpace:
+    """One realisation of the bodies' own realisations, body b on DOFs 6b .. 6b + 5."""
+    n = 6 * len(systems)
+    ns = sum(system.n_states for system in systems)
+
+    def square(field, fill, dtype=float):
+        out = np.full((n, n), fill, dtype=dtype)
+        for b, system in enumerate(systems):
+            out[6 * b:6 * b + 6, 6 * b:6 * b + 6] = getattr(system, field)
+        return out
+
+    A, B, C = np.zeros((ns, ns)), np.zeros((ns, n)), np.zeros((n, ns))
+    names = ("state_diagonal", "state_partner", "state_coupling", "state_input", "state_gain", "state_output",
+             "state_c", "state_pole", "state_kind")
+    flat = {name: [] for name in names}
+    offset = 0
+    for b, system in enumerate(systems):
+        states = slice(offset, offset + system.n_states)
+        A[states, states] = system.A
+        B[states, 6 * b:6 * b + 6] = system.B
+        C[6 * b:6 * b + 6, states] = system.C
+        shift = {"state_partner": offset, "state_input": 6 * b, "state_output": 6 * b}
+        for name in names:
+            flat[name].append(getattr(system, name) + shift.get(name, 0))
+        offset += system.n_states
+    return RadiationStateSpace(
+        A=A, B=B, C=C, orders=square("orders", 0, int), errors=square("errors", np.nan),
+        fallback=square("fallback", False, bool), dropped=square("dropped", True, bool),
+        damping_errors=square("damping_errors", np.nan), added_mass_errors=square("added_mass_errors", np.nan),
+        database_damping_errors=square("database_damping_errors", np.nan),
+        database_added_mass_errors=square("database_added_mass_errors", np.nan),
+        asymmetry=square("asymmetry", np.nan), reference_passivity_gap=square("reference_passivity_gap", np.nan),
+        scale=np.concatenate([system.scale for system in systems]),
+        passivity=min(system.passivity for system in systems),
+        passivity_enforced=any(system.passivity_enforced for system in systems),
+        omega=systems[0].omega, bandwidth=max(system.bandwidth for system in systems),
+        cutoff_time=systems[0].cutoff_time, **{name: np.concatenate(flat[name]) for name in names})
+
+
+def _digest(arguments):
+    """sha256 of this module's source and of every input and option."""
+    digest = hashlib.sha256(pathlib.Path(__file__).read_bytes())
+    for value in arguments:
+        if isinstance(value, np.ndarray) or (value is not None and not np.isscalar(value)):
+            array = np.ascontiguousarray(value, dtype=float)
+            digest.update(str(array.shape).encode())
+            digest.update(array.tobytes())
+        else:
+            digest.update(repr(value).encode())
+    return digest
+
+
 def _cache_path(arguments):
     """File of a cached fit in ``state_space/`` of the cache root (``flotilla.cache``), named
     by a hash of this module's source and of every input and option (so any change of the
@@ -1009,16 +1115,9 @@ def _cache_path(arguments):
     if folder is None:
         return None
     try:
-        digest = hashlib.sha256(pathlib.Path(__file__).read_bytes())
+        digest = _digest(arguments)
     except OSError:
         return None
-    for value in arguments:
-        if isinstance(value, np.ndarray) or (value is not None and not np.isscalar(value)):
-            array = np.ascontiguousarray(value, dtype=float)
-            digest.update(str(array.shape).encode())
-            digest.update(array.tobytes())
-        else:
-            digest.update(repr(value).encode())
     return folder / f"{digest.hexdigest()[:32]}.pkl"
 
 
