@@ -200,9 +200,12 @@ def _automatic_radiation_method(db: HydroDatabase | None) -> str:
 
 
 def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hydro_settings,
-                      method: str = "convolution") -> RadiationKernel:
+                      method: str = "convolution", automatic: bool = False) -> RadiationKernel:
     """Retardation functions of the model's DOFs (zero for dry bodies) and, for
-    ``method = "state_space"``, their realisation (entries it cannot fit stay convolved)."""
+    ``method = "state_space"``, their realisation (entries it cannot fit stay convolved). With
+    ``automatic`` (``radiation: auto``) a realisation that leaves entries to the convolution is
+    not used: the convolution's step limit then applies anyway, and the extra states only add
+    work (IEA 15 MW semi, three entries convolved: 2,600 against 3,800 times real time)."""
     dt = hydro_settings.kernel_time_step if hydro_settings else 0.05
     if db is None:
         return RadiationKernel(dt, np.zeros(1), np.zeros((1, n, n)), 0.0, np.zeros((n, n)), np.zeros((n, n)))
@@ -257,6 +260,10 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
         return RadiationKernel(dt, time, kernel, cutoff, embed(a_inf_db), embed(tail_db), "convolution")
     from ..radiation.state_space import fit_radiation
     fit_db = fit_radiation(time, kernel_db, db.omega, db.added_mass, db.radiation_damping, a_inf_db)
+    if automatic and fit_db.fallback.any():
+        log.info("radiation: auto -> convolution (the state space leaves %d entries to the convolution)",
+                 int(fit_db.fallback.sum()))
+        return RadiationKernel(dt, time, kernel, cutoff, embed(a_inf_db), embed(tail_db), "convolution")
     system = _embed_state_space(fit_db, dof_map, n)
     fallback = np.zeros((n, n), dtype=bool)
     fallback[dof_map[:, None], dof_map[None, :]] = fit_db.fallback
@@ -649,8 +656,9 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     joints = _joints(case, names)
     hydrostatics = _hydrostatics(case, db, wet_index)
     method = case.simulation.radiation
-    method = _automatic_radiation_method(db) if method == "auto" else method
-    radiation = _radiation_kernel(db, n, dof_map, case.hydrodynamics, method)
+    automatic = method == "auto"
+    method = _automatic_radiation_method(db) if automatic else method
+    radiation = _radiation_kernel(db, n, dof_map, case.hydrodynamics, method, automatic=automatic)
     linear = np.stack([_damping_matrix(b.additional_damping.linear if b.additional_damping else None,
                                        f"bodies[{i}].additional_damping.linear") for i, b in enumerate(case.bodies)])
     quadratic = np.stack([_damping_matrix(b.additional_damping.quadratic if b.additional_damping else None,
