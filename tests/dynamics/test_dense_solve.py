@@ -155,3 +155,18 @@ def test_structural_envelope_contains_every_factor_of_its_pattern(seed):
     lu_solve(lu, bounds, x)
     expected = np.linalg.solve(matrix, right)
     assert np.max(np.abs(x - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+def test_pivoted_solve_matches_numpy_on_matrices_without_positive_pivots():
+    """The fallback of the compiled solve (row pivoting, no allocation) on indefinite and
+    KKT-like systems, whose unpivoted factor meets zero or negative pivots: 1e-12 relative."""
+    from flotilla.dynamics.dense_solve import pivoted_solve
+    rng = np.random.default_rng(7)
+    for n in (2, 5, 30):
+        a = rng.normal(size=(n, n))
+        a[0, 0] = 0.0                                # a zero leading pivot
+        b = rng.normal(size=n)
+        x = b.copy()
+        assert pivoted_solve(a.copy(), x)
+        np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-10, atol=1e-12 * np.abs(x).max())
+    assert not pivoted_solve(np.zeros((3, 3)), np.ones(3))

@@ -21,7 +21,7 @@ from numba import njit
 from ..constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_reactions, joint_terms,
                                          rotate_quaternion, split_norms_kernel)
 from .contacts import accumulate_contacts, contact_arrays
-from .dense_solve import lu_factor, lu_solve, schur_solve, structural_envelope
+from .dense_solve import lu_factor, lu_solve, pivoted_solve, schur_solve, structural_envelope
 from ..forces.damping import accumulate_damping
 from ..forces.excitation_grid import evaluate_grid, synthesise
 from ..forces.hydrostatic import accumulate_hydrostatic
@@ -56,7 +56,7 @@ the scratch arrays of the kernels, also fresh from each :func:`pack_model`."""
 Workspace = namedtuple("Workspace", [
     "position", "rotation", "velocity", "forces", "mu", "tensions", "line_tension", "excitation", "applied",
     "acceleration", "inertia_global", "matrix", "right", "solution", "J", "Q", "phi", "multipliers", "X", "S",
-    "bounds", "s_bounds", "columns", "counts", "no_step", "no_cache",
+    "bounds", "s_bounds", "columns", "counts", "no_step", "no_cache", "nu", "system",
 ])
 """Scratch arrays of :func:`rhs_kernel` and :func:`breakdown_kernel`, allocated once per run
 (:func:`new_workspace`) so that a right-hand side allocates nothing. B bodies, n = 6B, m joint
@@ -67,7 +67,7 @@ inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; rig
 (``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor (fixed, set by
 :func:`new_workspace`), s_bounds (2, m) int that of S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
 of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
-``cache`` arguments of a direct convolution (never written). A kernel's results never stay in
+``cache`` arguments of a direct convolution (never written); nu (n,) the velocities flattened; system (n + m, n + m) of the pivoted fallback solve. A kernel's results never stay in
 it: each call overwrites what it uses, so the kernels may share one."""
 
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
@@ -136,7 +136,7 @@ def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int,
         J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((n, m)),
         S=np.zeros((m, m)), bounds=bounds, s_bounds=np.zeros((2, m), dtype=np.int64),
         columns=np.zeros((m, n), dtype=np.int64), counts=np.zeros(m, dtype=np.int64),
-        no_step=np.zeros(3), no_cache=np.zeros((4, n)))
+        no_step=np.zeros(3), no_cache=np.zeros((4, n)), nu=np.zeros(n), system=np.zeros((n + m, n + m)))
 
 
 LINE_FIELDS = ("line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
@@ -195,6 +195,14 @@ def smooth_ramp_scalar(t, duration):
 # numba's reference-count pruning, which then counts every array of ``m`` (about 120) at the
 # function's entry and exit: about 1.5 us per call, more than the whole 6-DOF right-hand side
 # (measured with benchmarks/profile_rhs.py).
+#
+# Even then, each namedtuple of arrays read from ``m`` is counted (~0.4 us a call for the joints,
+# the contacts, the lines, the convolution). So :func:`rhs_kernel` and :func:`breakdown_kernel`
+# (and ``stepping._attempt``, the stages of a step) are compiled without numba's reference
+# counting (``_nrt=False``): nothing below them allocates (work arrays in :data:`Workspace`; the
+# pivoted fallback solve in place), which numba checks at compile time, and every array they
+# touch is owned by the caller for the whole call. Measured: the cuboid's right-hand side
+# 5.2 -> 1.6 us, its 3-hour run 4,200 -> 10,300 times real time.
 
 @njit(cache=True)
 def _kinematics(m, y, position, rotation, velocity):
@@ -215,7 +223,7 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
     step_cache = [use, t0, h]: when use > 0 the convolution's stored-history part comes from
     ``cache`` (4, n), filled once for the step [t0, t0 + h] (radiation.convolution)."""
     # every field first (see above)
-    jt, contacts, excitation = m.joints, m.contacts, m.work.excitation
+    jt, contacts, excitation, nu = m.joints, m.contacts, m.work.excitation, m.work.nu
     hs = (m.hs_stiffness, m.hs_static, m.hs_rest_height)
     ex = (m.excitation_values, m.excitation_derivatives, m.excitation_time_step, m.ramp_duration, m.has_excitation)
     springs = (m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b, m.spring_stiffness,
@@ -237,7 +245,7 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
         accumulate_contacts(contacts, position, rotation, velocity, connections)
     accumulate_damping(damping[0], damping[1], velocity, forces[:, :, 4])
     _catenary_source(lines, position, rotation, connections, line_tension, line_warm, line_error)
-    _memory_source(convolution, history, count, step_cache, cache, t, velocity, mu)
+    _memory_source(convolution, history, count, step_cache, cache, t, velocity, nu, mu)
 
 
 @njit(cache=True)
@@ -273,7 +281,7 @@ def _catenary_source(lines, position, rotation, out, line_tension, line_warm, li
 
 
 @njit(cache=True)
-def _memory_source(convolution, history, count, step_cache, cache, t, velocity, mu):
+def _memory_source(convolution, history, count, step_cache, cache, t, velocity, nu, mu):
     """The convolution's memory force mu (6B,) [N, N m] at t (zero without convolved entries);
     from the step's history cache when step_cache[0] > 0 (``radiation.convolution``).
     convolution: (conv, has_convolution) of :data:`ModelArrays`."""
@@ -281,7 +289,9 @@ def _memory_source(convolution, history, count, step_cache, cache, t, velocity, 
     if not has_convolution:
         mu[:] = 0.0
         return
-    nu = velocity.ravel()
+    for b in range(velocity.shape[0]):          # nu (6B,) work array: velocity flattened
+        for i in range(6):
+            nu[6 * b + i] = velocity[b, i]
     if step_cache[0] > 0.0:
         memory_integral_cached(conv, history, count, step_cache[1], step_cache[2], cache, t, nu, mu)
     else:
@@ -347,30 +357,34 @@ def _constraint_right_side(jt, position, rotation, velocity, J, Q, phi, right):
     Q, phi (m,) work arrays."""
     n = J.shape[1]
     joint_terms(jt, position, rotation, velocity, J, Q, phi)
-    nu = velocity.ravel()
     for r in range(J.shape[0]):
         rate = 0.0
         for k in range(n):
-            rate += J[r, k] * nu[k]
+            rate += J[r, k] * velocity[k // 6, k % 6]
         right[n + r] = Q[r] - 2.0 * jt.alpha * rate - jt.beta ** 2 * phi[r]
 
 
 @njit(cache=True)
-def _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, solution):
-    """``numpy.linalg.solve`` of the augmented system ``[M -J^T; J 0] solution = right`` (LU with
-    pivoting, when the unpivoted factor of :func:`_accelerations` meets a pivot that is not
-    positive); the arguments of :func:`mass_matrix_kernel`."""
+def _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, system, solution):
+    """Solve the augmented system ``[M -J^T; J 0] solution = right`` with row pivoting
+    (``dense_solve.pivoted_solve``), when the unpivoted factor of :func:`_accelerations` meets a
+    pivot that is not positive; the arguments of :func:`mass_matrix_kernel`, system (n + m,
+    n + m) a work array. A singular system gives NaN (the integrator then stops: not finite)."""
     n = added_mass.shape[0]
     rows = J.shape[0]
-    system = np.zeros((n + rows, n + rows))
+    for i in range(n + rows):
+        for j in range(n + rows):
+            system[i, j] = 0.0
     mass_matrix_kernel(added_mass, mass, inertia, rotation, system[:n, :n], inertia_global)
     for r in range(rows):
         for k in range(n):
             system[n + r, k] = J[r, k]
             system[k, n + r] = -J[r, k]
-    result = np.linalg.solve(system, right)
     for k in range(n + rows):
-        solution[k] = result[k]
+        solution[k] = right[k]
+    if not pivoted_solve(system, solution):
+        for k in range(n + rows):
+            solution[k] = np.nan
 
 
 @njit(cache=True)
@@ -383,7 +397,7 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     w, jt, added_mass, mass, inertia = m.work, m.joints, m.added_mass, m.mass, m.inertia
     matrix, right, solution, inertia_global, Q, phi, X, S = w.matrix, w.right, w.solution, w.inertia_global, w.Q, \
         w.phi, w.X, w.S
-    bounds, s_bounds, columns, counts = w.bounds, w.s_bounds, w.columns, w.counts
+    bounds, s_bounds, columns, counts, system = w.bounds, w.s_bounds, w.columns, w.counts, w.system
     n = 6 * m.n_bodies
     rows = multipliers.shape[0]
     mass_matrix_kernel(added_mass, mass, inertia, rotation, matrix, inertia_global)
@@ -399,7 +413,7 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     if solved:
         solved = schur_solve(matrix, bounds, J, right, X, S, s_bounds, columns, counts, solution)
     if not solved:
-        _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, solution)
+        _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_global, system, solution)
     for k in range(n):
         acceleration[k] = solution[k]
     for r in range(rows):
@@ -477,7 +491,7 @@ NO_CACHE = np.zeros(3)
 """``step_cache`` argument meaning: convolve directly (no per-step history cache)."""
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rhs_kernel(t, y, m, history, count, user, dy, step_cache, cache, line_warm, line_error):
     """Compiled right-hand side ``dy = f(t, y)``; ``user`` (B, 6) is an extra applied force
     (zeros on the compiled path, the user hook's value on the slow path); ``step_cache`` and
@@ -525,7 +539,7 @@ def _state_space_derivative(diagonal, partner, coupling, state_input, gain, y, b
                           + gain[s] * y[7 * b_count + state_input[s]])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def breakdown_kernel(t, y, m, history, count, user, forces, tensions, line_warm, line_error, line_tension,
                      reactions):
     """Forces by source (B, 6, N_SOURCES), spring tensions and the joint reactions (n_joints, 6)

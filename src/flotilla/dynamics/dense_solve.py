@@ -177,3 +177,38 @@ def schur_solve(lu, bounds, J, right, X, S, s_bounds, columns, counts, solution)
             acc += X[k, r] * lam[r]
         a[k] = acc
     return True
+
+
+@njit(cache=True)
+def pivoted_solve(a, b):
+    """Overwrite ``b`` (n,) with the solution of ``a x = b`` by Gaussian elimination with
+    partial (row) pivoting, in place (``a`` (n, n) destroyed): the fallback for matrices
+    without positive pivots, with no allocation. Returns False if ``a`` is singular (a zero
+    pivot column), ``b`` then undefined."""
+    n = a.shape[0]
+    for k in range(n):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > big:
+                big = abs(a[i, k])
+                p = i
+        if big == 0.0:
+            return False
+        if p != k:
+            for j in range(k, n):
+                a[k, j], a[p, j] = a[p, j], a[k, j]
+            b[k], b[p] = b[p], b[k]
+        pivot = a[k, k]
+        for i in range(k + 1, n):
+            factor = a[i, k] / pivot
+            if factor != 0.0:
+                for j in range(k + 1, n):
+                    a[i, j] -= factor * a[k, j]
+                b[i] -= factor * b[k]
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= a[i, j] * b[j]
+        b[i] = acc / a[i, i]
+    return True

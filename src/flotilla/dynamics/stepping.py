@@ -64,6 +64,41 @@ def _normalise(y, b_count):
             y[j + i] /= norm
 
 
+@njit(cache=True, _nrt=False)
+def _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new, err, history, count, user,
+             step_cache, cache, line_warm, line_error):
+    """One attempted step [t, t + h]: the stages into k (s + 1, n) (k[0] = f), the new state
+    into y_new and the embedded error into err; returns the error's RMS norm scaled by
+    ``atol + rtol |y|`` (0 for a fixed-step method). Without numba's reference counting (no
+    allocation here or below): the right-hand sides of a step run about 2-4 us faster each."""
+    s = b.shape[0]
+    n = y.shape[0]
+    for i in range(n):
+        k[0, i] = f[i]
+    for st in range(1, s):
+        for i in range(n):
+            acc = 0.0
+            for j in range(st):
+                acc += A[st, j] * k[j, i]
+            y_stage[i] = y[i] + h * acc
+        rhs_kernel(t + c[st] * h, y_stage, m, history, count, user, k[st], step_cache, cache, line_warm, line_error)
+    for i in range(n):
+        acc = 0.0
+        ea = 0.0
+        for j in range(s):
+            acc += b[j] * k[j, i]
+            ea += e[j] * k[j, i]
+        y_new[i] = y[i] + h * acc
+        err[i] = h * ea
+    if not adaptive:
+        return 0.0
+    total = 0.0
+    for i in range(n):
+        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        total += (err[i] / scale) ** 2
+    return np.sqrt(total / n)
+
+
 @njit(cache=True)
 def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_step, fixed_step,
             t_end, t_stop, max_steps, y, f, clock, counters, history, count, user,
@@ -100,7 +135,10 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
     h = clock[1]
     previous_rejected = False
     vel = slice(7 * b_count, 13 * b_count)
-    has_events = m.contacts.sides.shape[0] > 0      # hawsers or fenders (a call with m costs ~1.5 us)
+    # every field of m before the loop: a field read inside it defeats numba's reference-count
+    # pruning, and every call with m then counts all of m's arrays (~2.5 us a call, measured)
+    has_events = m.contacts.sides.shape[0] > 0      # hawsers or fenders
+    has_convolution, conv, has_joints = m.has_convolution, m.conv, m.joints.offsets[-1] > 0
     bad_body[0] = -1
     while t < t_end - 1e-12 * max(1.0, abs(t_end)):
         if t >= t_stop:
@@ -116,38 +154,16 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
         else:
             h = min(fixed_step, t_end - t)
         # the convolution's stored history is fixed during the step: evaluate it once
-        if m.has_convolution:
-            history_cache_kernel(m.conv, history, count, t, h, cache)
+        if has_convolution:
+            history_cache_kernel(conv, history, count, t, h, cache)
             step_cache[0] = 1.0
             step_cache[1] = t
             step_cache[2] = h
-        # stages
-        for i in range(n):
-            k[0, i] = f[i]
-        for st in range(1, s):
-            for i in range(n):
-                acc = 0.0
-                for j in range(st):
-                    acc += A[st, j] * k[j, i]
-                y_stage[i] = y[i] + h * acc
-            rhs_kernel(t + c[st] * h, y_stage, m, history, count, user, k[st], step_cache, cache,
-                       line_warm, line_error)
+        err_norm = _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new, err, history, count,
+                            user, step_cache, cache, line_warm, line_error)
         counters[2] += s - 1
-        for i in range(n):
-            acc = 0.0
-            ea = 0.0
-            for j in range(s):
-                acc += b[j] * k[j, i]
-                ea += e[j] * k[j, i]
-            y_new[i] = y[i] + h * acc
-            err[i] = h * ea
         t_new = t + h
         if adaptive:
-            total = 0.0
-            for i in range(n):
-                scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-                total += (err[i] / scale) ** 2
-            err_norm = np.sqrt(total / n)
             if not err_norm <= 1.0:
                 if not np.isfinite(err_norm):
                     clock[0] = t
@@ -170,7 +186,7 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
         for i in range(n):
             raw_end[i] = y_new[i]
         _normalise(y_new, b_count)
-        if m.joints.offsets[-1] > 0:
+        if has_joints:
             project_model(m, y_new, before)
             for i in range(2):
                 joint_violation[i] = max(joint_violation[i], before[i])
@@ -192,8 +208,8 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
         if has_events:
             t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
                                   cache, line_warm, line_error, counters)
-        if m.has_convolution:
-            append_history_kernel(m.conv, history, count, t, y[vel], f[vel], t_new,
+        if has_convolution:
+            append_history_kernel(conv, history, count, t, y[vel], f[vel], t_new,
                                   y_new[vel], f_new[vel])
         for i in range(n):
             end_delta[i] = y_new[i] - raw_end[i]
