@@ -37,8 +37,12 @@ def _nonzero_columns(array: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _scatter(values: np.ndarray, columns: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
-    """(m, k) values of the flattened columns ``columns`` into zeros of ``(m,) + shape``."""
-    out = np.zeros((values.shape[0], int(np.prod(shape))))
+    """(m, k) values of the flattened columns ``columns`` into zeros of ``(m,) + shape``
+    (``values`` itself, reshaped, when every column is there: no copy of a full matrix)."""
+    size = int(np.prod(shape))
+    if len(columns) == size:
+        return values.reshape((values.shape[0],) + shape)
+    out = np.zeros((values.shape[0], size))
     out[:, columns] = values
     return out.reshape((values.shape[0],) + shape)
 
@@ -73,16 +77,16 @@ def retardation_functions(omega: np.ndarray, damping: np.ndarray, t: np.ndarray)
     w = np.concatenate([[0.0], omega])                      # nodes
     b = np.concatenate([np.zeros((1, len(columns))), flat[:, columns]], axis=0)
     slopes = np.diff(b, axis=0) / np.diff(w)[:, None]         # (n_seg, k)
-    out = np.empty((len(t), len(columns)))
     at_zero = t * (w[-1] - w[0]) < 1e-9
-    # trapezoid is exact for piecewise-linear B at t = 0
+    ti = np.where(at_zero, 1.0, t)[:, None]
+    sin_wt, cos_wt = np.sin(w[None] * ti), np.cos(w[None] * ti)
+    # int_a^b (B_a + s (w - a)) cos(w t) dw = [B(w) sin(w t) / t]_a^b + s [cos(w t) / t^2]_a^b;
+    # written into one array (no temporaries the size of the kernels)
+    out = (np.diff(cos_wt, axis=1) / ti ** 2) @ slopes
+    out += (sin_wt[:, -1:] / ti) * b[-1]
+    out -= (sin_wt[:, :1] / ti) * b[0]
+    # the trapezoid is exact for piecewise-linear B at t = 0
     out[at_zero] = np.trapezoid(b, w, axis=0)
-    ti = t[~at_zero][:, None]
-    if ti.size:
-        sin_wt, cos_wt = np.sin(w[None] * ti), np.cos(w[None] * ti)
-        # int_a^b (B_a + s (w - a)) cos(w t) dw = [B(w) sin(w t) / t]_a^b + s [cos(w t) / t^2]_a^b
-        boundary = (sin_wt[:, -1:] * b[-1] - sin_wt[:, :1] * b[0]) / ti
-        out[~at_zero] = boundary + (np.diff(cos_wt, axis=1) / ti ** 2) @ slopes
     out *= 2.0 / np.pi
     return _scatter(out, columns, damping.shape[1:])
 
@@ -91,6 +95,8 @@ def truncated(kernel: np.ndarray, n_lag: int) -> np.ndarray:
     """A new array of the first ``n_lag`` samples of ``kernel`` (n_t, n, n), built through its
     non-zero entries so that the peak memory stays near the size of the result."""
     flat, columns = _nonzero_columns(kernel[:n_lag])
+    if len(columns) == flat.shape[1]:
+        return np.array(kernel[:n_lag])
     return _scatter(flat[:, columns], columns, kernel.shape[1:])
 
 
@@ -113,9 +119,17 @@ def cutoff_time(t: np.ndarray, kernel: np.ndarray, kernel_tolerance: float = 0.0
     if not mask.any():
         return float(min(minimum, t[-1]))
     columns = np.flatnonzero(mask.ravel())
-    relative = np.abs(kernel.reshape(len(t), -1)[:, columns]) / peak.ravel()[columns]
-    above = np.nonzero(relative.max(axis=1) > kernel_tolerance)[0]
-    last = t[above[-1]] if len(above) else 0.0
+    flat = kernel.reshape(len(t), -1)
+    threshold = kernel_tolerance * peak.ravel()[columns]
+    # the last sample above the threshold, from the end in chunks (no copy of the kernels)
+    last = 0.0
+    chunk = max(1, (1 << 22) // max(1, len(columns)))
+    for stop in range(len(t), 0, -chunk):
+        start = max(0, stop - chunk)
+        above = np.nonzero(np.any(np.abs(flat[start:stop, columns]) > threshold, axis=1))[0]
+        if len(above):
+            last = t[start + above[-1]]
+            break
     return float(np.clip(last, minimum, t[-1]))
 
 
@@ -169,7 +183,8 @@ def _transform(function, t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -
     non-zero entries only."""
     flat, columns = _nonzero_columns(kernel)
     weighted = function(np.outer(omega, t)) * _trapezoid_weights(np.asarray(t, dtype=float))[None]
-    return _scatter(weighted @ flat[:, columns], columns, kernel.shape[1:])
+    data = flat if len(columns) == flat.shape[1] else flat[:, columns]
+    return _scatter(weighted @ data, columns, kernel.shape[1:])
 
 
 def infinite_frequency_added_mass(omega: np.ndarray, added_mass: np.ndarray, t: np.ndarray,
