@@ -150,7 +150,7 @@ def test_kernel_matches_reference_on_random_states():
         out = start.copy()
         fn = np.full(model.count, np.nan)
         d = np.full(model.count, np.nan)
-        accumulate_fenders(*args, kin.position, kin.rotation, kin.velocity, out, fn, d)
+        accumulate_fenders(*args, kin.position, kin.rotation, kin.velocity, out, fn, d, np.zeros((5, 3)))
         scale = max(np.abs(expected).max(), 1.0)
         np.testing.assert_allclose(out - start, expected, rtol=1e-12, atol=1e-12 * scale)
         np.testing.assert_allclose(fn, expected_fn, rtol=1e-12, atol=1e-12 * max(expected_fn.max(), 1.0))

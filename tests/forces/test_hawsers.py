@@ -256,7 +256,7 @@ def test_kernel_matches_reference_on_random_states():
         start = rng.normal(size=(2, 6))                  # the kernel ADDS to out
         out = start.copy()
         tensions = np.full(model.count, np.nan)
-        accumulate_hawsers(*args, kin.position, kin.rotation, kin.velocity, broken, out, tensions)
+        accumulate_hawsers(*args, kin.position, kin.rotation, kin.velocity, broken, out, tensions, np.zeros((4, 3)))
         scale = max(np.abs(expected).max(), 1.0)
         np.testing.assert_allclose(out - start, expected, rtol=1e-12, atol=1e-12 * scale)
         np.testing.assert_allclose(tensions, expected_t, rtol=1e-12, atol=1e-12 * max(expected_t.max(), 1.0))

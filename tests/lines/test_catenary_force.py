@@ -143,7 +143,7 @@ def test_kernel_equals_reference():
         ft_k = np.zeros(model.count)
         fa_k = np.zeros(model.count)
         line, status = accumulate_catenary(*model.kernel_arguments(), kin.position, kin.rotation, out,
-                                           ft_k, fa_k, warm)
+                                           ft_k, fa_k, warm, np.zeros((2, 3)))
         assert (line, status) == (-1, 0)
         scale = np.abs(f).max()
         np.testing.assert_allclose(out, f, rtol=1e-12, atol=1e-12 * scale)
@@ -222,12 +222,13 @@ def test_kernel_time_per_line():
     anchor = np.zeros(model.count)
     arguments = model.kernel_arguments()
     position = kin.position.copy()
-    accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm)
+    points = np.zeros((2, 3))
+    accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
     steps = 2000
     start = time.perf_counter()
     for step in range(steps):
         position[0, 0] = 5.0 * math.sin(2e-3 * step)          # a slow surge
-        accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm)
+        accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
     per_line = (time.perf_counter() - start) / steps / model.count * 1e6
     print(f"accumulate_catenary: {per_line:.2f} us per line (warm start, called from Python)")
     assert per_line < 50.0

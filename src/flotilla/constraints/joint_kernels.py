@@ -33,13 +33,15 @@ from .joints import HINGE, FIXED, BALL, PRISMATIC, JointModel
 
 JointArrays = namedtuple("JointArrays", [
     "kind", "body_a", "body_b", "local_a", "local_b", "frame_a", "frame_b", "stiffness", "damping",
-    "offsets", "translational", "alpha", "beta",
+    "offsets", "translational", "alpha", "beta", "ends", "reaction",
 ])
 """Flat arrays of the n joints (m constraint rows): ``kind``, ``body_a``, ``body_b`` (n,) int64
 (``body_a`` -1: the earth); ``local_a``, ``local_b`` (n, 3) [m]; ``frame_a``, ``frame_b``
 (n, 3, 3); ``stiffness``, ``damping`` (n,); ``offsets`` (n + 1,) first row of each joint;
 ``translational`` (m,) bool (rows in metres); ``alpha``, ``beta`` Baumgarte gains [1/s]
-(as :class:`~flotilla.constraints.joints.JointModel`)."""
+(as :class:`~flotilla.constraints.joints.JointModel`); ``ends`` (14, 3) and ``reaction`` (6,)
+scratch of the kernels (they allocate nothing: the right-hand side is compiled without
+reference counting, ``dynamics.compiled``)."""
 
 
 def joint_arrays(joints: JointModel) -> JointArrays:
@@ -54,7 +56,8 @@ def joint_arrays(joints: JointModel) -> JointArrays:
         stiffness=f8(joints.stiffness, (n,)), damping=f8(joints.damping, (n,)),
         offsets=i8(joints.row_offsets),
         translational=np.ascontiguousarray(joints.translational_rows, dtype=np.bool_),
-        alpha=float(joints.baumgarte_alpha), beta=float(joints.baumgarte_beta))
+        alpha=float(joints.baumgarte_alpha), beta=float(joints.baumgarte_beta),
+        ends=np.zeros((14, 3)), reaction=np.zeros(6))
 
 
 # -- 3-vectors as tuples (no allocation) --------------------------------------------------------
@@ -193,7 +196,7 @@ def joint_terms(jt, position, rotation, velocity, J, Q, phi):
     """Compiled :func:`~flotilla.constraints.joints.constraint_terms`: J (m, 6B), Q (m,) and
     phi (m,), overwritten. position (B, 3), rotation (B, 3, 3), velocity (B, 6)."""
     J[:] = 0.0
-    e = np.empty((14, 3))
+    e = jt.ends
     for j in range(jt.kind.shape[0]):
         _ends(jt, j, position, rotation, velocity, e)
         kind, a, b, i = jt.kind[j], jt.body_a[j], jt.body_b[j], jt.offsets[j]
@@ -242,7 +245,7 @@ def _free_coordinate(jt, j, e):
 def joint_motion_kernel(jt, position, rotation, velocity, value, rate):
     """Compiled :func:`~flotilla.constraints.joints.joint_motion`: value, rate (n,) [rad or m,
     rad/s or m/s] of each joint's free coordinate (0 for ball and fixed joints)."""
-    e = np.empty((14, 3))
+    e = jt.ends
     for j in range(jt.kind.shape[0]):
         _ends(jt, j, position, rotation, velocity, e)
         value[j], rate[j] = _free_coordinate(jt, j, e)
@@ -252,7 +255,7 @@ def joint_motion_kernel(jt, position, rotation, velocity, value, rate):
 def accumulate_joint_actuators(jt, position, rotation, velocity, out):
     """Compiled :func:`~flotilla.constraints.joints.joint_actuator_force`: adds the joints'
     springs and dampers to out (B, 6) [N, N m] (about the CoGs, global axes)."""
-    e = np.empty((14, 3))
+    e = jt.ends
     for j in range(jt.kind.shape[0]):
         kind = jt.kind[j]
         if (jt.stiffness[j] == 0.0 and jt.damping[j] == 0.0) or (kind != HINGE and kind != PRISMATIC):
@@ -286,7 +289,8 @@ def joint_reactions(jt, rotation, J, lam, out):
     [N m], global axes, from J (m, 6B) and the multipliers lam (m,)."""
     for j in range(jt.kind.shape[0]):
         b = jt.body_b[j]
-        f = np.zeros(6)
+        f = jt.reaction
+        f[:] = 0.0
         for r in range(jt.offsets[j], jt.offsets[j + 1]):
             for k in range(6):
                 f[k] += J[r, 6 * b + k] * lam[r]

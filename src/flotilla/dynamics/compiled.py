@@ -56,7 +56,7 @@ the scratch arrays of the kernels, also fresh from each :func:`pack_model`."""
 Workspace = namedtuple("Workspace", [
     "position", "rotation", "velocity", "forces", "mu", "tensions", "line_tension", "excitation", "applied",
     "acceleration", "inertia_global", "matrix", "right", "solution", "J", "Q", "phi", "multipliers", "X", "S",
-    "bounds", "s_bounds", "columns", "counts", "no_step", "no_cache", "nu", "system",
+    "bounds", "s_bounds", "columns", "counts", "no_step", "no_cache", "nu", "system", "points",
 ])
 """Scratch arrays of :func:`rhs_kernel` and :func:`breakdown_kernel`, allocated once per run
 (:func:`new_workspace`) so that a right-hand side allocates nothing. B bodies, n = 6B, m joint
@@ -67,7 +67,7 @@ inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; rig
 (``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor (fixed, set by
 :func:`new_workspace`), s_bounds (2, m) int that of S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
 of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
-``cache`` arguments of a direct convolution (never written); nu (n,) the velocities flattened; system (n + m, n + m) of the pivoted fallback solve. A kernel's results never stay in
+``cache`` arguments of a direct convolution (never written); nu (n,) the velocities flattened; system (n + m, n + m) of the pivoted fallback solve; points (2, 3) of the catenary lines. A kernel's results never stay in
 it: each call overwrites what it uses, so the kernels may share one."""
 
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
@@ -136,7 +136,8 @@ def new_workspace(n_bodies: int, n_springs: int, n_lines: int, joint_rows: int,
         J=np.zeros((m, n)), Q=np.zeros(m), phi=np.zeros(m), multipliers=np.zeros(m), X=np.zeros((n, m)),
         S=np.zeros((m, m)), bounds=bounds, s_bounds=np.zeros((2, m), dtype=np.int64),
         columns=np.zeros((m, n), dtype=np.int64), counts=np.zeros(m, dtype=np.int64),
-        no_step=np.zeros(3), no_cache=np.zeros((4, n)), nu=np.zeros(n), system=np.zeros((n + m, n + m)))
+        no_step=np.zeros(3), no_cache=np.zeros((4, n)), nu=np.zeros(n), system=np.zeros((n + m, n + m)),
+        points=np.zeros((2, 3)))
 
 
 LINE_FIELDS = ("line_body", "line_fairlead", "line_anchor_body", "line_anchor", "line_segment_start", "line_length",
@@ -223,7 +224,7 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
     step_cache = [use, t0, h]: when use > 0 the convolution's stored-history part comes from
     ``cache`` (4, n), filled once for the step [t0, t0 + h] (radiation.convolution)."""
     # every field first (see above)
-    jt, contacts, excitation, nu = m.joints, m.contacts, m.work.excitation, m.work.nu
+    jt, contacts, excitation, nu, points = m.joints, m.contacts, m.work.excitation, m.work.nu, m.work.points
     hs = (m.hs_stiffness, m.hs_static, m.hs_rest_height)
     ex = (m.excitation_values, m.excitation_derivatives, m.excitation_time_step, m.ramp_duration, m.has_excitation)
     springs = (m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b, m.spring_stiffness,
@@ -244,7 +245,7 @@ def _sources(m, t, position, rotation, velocity, history, count, step_cache, cac
     if contacts.sides.shape[0] > 0:
         accumulate_contacts(contacts, position, rotation, velocity, connections)
     accumulate_damping(damping[0], damping[1], velocity, forces[:, :, 4])
-    _catenary_source(lines, position, rotation, connections, line_tension, line_warm, line_error)
+    _catenary_source(lines, position, rotation, connections, line_tension, line_warm, line_error, points)
     _memory_source(convolution, history, count, step_cache, cache, t, velocity, nu, mu)
 
 
@@ -262,7 +263,7 @@ def _excitation_source(values, derivatives, time_step, ramp_duration, has_excita
 
 
 @njit(cache=True)
-def _catenary_source(lines, position, rotation, out, line_tension, line_warm, line_error):
+def _catenary_source(lines, position, rotation, out, line_tension, line_warm, line_error, points):
     """The quasi-static catenary lines' forces added to out (B, 6) (``lines.catenary_force``),
     their fairlead and anchor tensions into line_tension (n_lines, 2); the first line that
     cannot be solved into line_error [line, status]. lines: the ``line_*`` arrays of
@@ -274,7 +275,7 @@ def _catenary_source(lines, position, rotation, out, line_tension, line_warm, li
     failed, status = accumulate_catenary(
         body, fairlead, anchor_body, anchor, segment_start, length, weight, stiffness, joint_load, on_seabed,
         friction, max_strain, tolerance, max_iterations, position, rotation, out, line_tension[:, 0],
-        line_tension[:, 1], line_warm)
+        line_tension[:, 1], line_warm, points)
     if failed >= 0 and line_error[0] < 0:
         line_error[0] = failed
         line_error[1] = status

@@ -50,12 +50,14 @@ _FENDER = ("f_body_a", "f_local_a", "f_body_b", "f_local_b", "f_normal", "f_leng
            "f_y", "f_offset", "f_coefficients", "f_coefficient_offset", "f_damping", "f_friction",
            "f_friction_velocity")
 ContactArrays = namedtuple("ContactArrays", _HAWSER + ("h_breaking_load",) + _FENDER + (
-    "broken", "sides", "pending", "rates", "log", "count"))
+    "broken", "sides", "pending", "rates", "log", "count", "h_tensions", "f_forces", "f_deflections", "scratch"))
 """Hawser (``h_*``, :func:`~flotilla.forces.hawsers.kernel_arguments` order) and fender (``f_*``)
 arrays, then the run's state: ``broken`` (n_h,) bool, ``sides`` (m,) bool, ``pending`` (m,)
 bool (events located at the end of the current step), ``rates`` (m,) their recorded values,
 ``log`` (EVENT_CAPACITY, 4) rows (time [s], kind, object index, value), ``count`` (2,) int64
-[events recorded, events dropped]."""
+[events recorded, events dropped]; ``h_tensions`` (n_h,), ``f_forces``, ``f_deflections``
+(n_f,) and ``scratch`` (5, 3) work arrays of :func:`accumulate_contacts` (which allocates nothing: the right-hand side is
+compiled without reference counting, ``dynamics.compiled``)."""
 
 
 def contact_arrays(model) -> ContactArrays:
@@ -73,7 +75,9 @@ def contact_arrays(model) -> ContactArrays:
     contacts = ContactArrays(**values, h_breaking_load=f8(hawsers.breaking_load), broken=hawsers.no_breaks(),
                              sides=np.zeros(m, dtype=np.bool_), pending=np.zeros(m, dtype=np.bool_),
                              rates=np.zeros(m), log=np.zeros((EVENT_CAPACITY if m else 1, 4)),
-                             count=np.zeros(2, dtype=np.int64))
+                             count=np.zeros(2, dtype=np.int64), h_tensions=np.zeros(hawsers.count),
+                             f_forces=np.zeros(fenders.count), f_deflections=np.zeros(fenders.count),
+                             scratch=np.zeros((5, 3)))
     start_events(contacts, model, layout.kinematics(
         layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)))
     return contacts
@@ -186,15 +190,15 @@ def contact_outputs(model, layout, y_out: np.ndarray, times: np.ndarray, log) ->
 @njit(cache=True)
 def accumulate_contacts(c, position, rotation, velocity, out):
     """Compiled :func:`contact_force`, added to ``out`` (B, 6)."""
-    tensions = np.empty(c.h_length.shape[0])
+    tensions = c.h_tensions
     accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind, c.h_x,
                        c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping, position,
-                       rotation, velocity, c.broken, out, tensions)
+                       rotation, velocity, c.broken, out, tensions, c.scratch)
     n_f = c.f_length.shape[0]
     accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
                        c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset, c.f_damping,
-                       c.f_friction, c.f_friction_velocity, position, rotation, velocity, out, np.empty(n_f),
-                       np.empty(n_f))
+                       c.f_friction, c.f_friction_velocity, position, rotation, velocity, out, c.f_forces,
+                       c.f_deflections, c.scratch)
 
 
 @njit(cache=True)
@@ -236,8 +240,8 @@ def contact_output_kernel(c, times, break_time, position, rotation, velocity, te
             c.broken[j] = times[k] >= break_time[j]
         accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind,
                            c.h_x, c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping,
-                           position[k], rotation[k], velocity[k], c.broken, out, tension[k])
+                           position[k], rotation[k], velocity[k], c.broken, out, tension[k], c.scratch)
         accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
                            c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset,
                            c.f_damping, c.f_friction, c.f_friction_velocity, position[k], rotation[k], velocity[k],
-                           out, force[k], deflection[k])
+                           out, force[k], deflection[k], c.scratch)

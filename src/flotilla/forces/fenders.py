@@ -227,14 +227,11 @@ def _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, 
 def accumulate_fenders(body_a, local_a, body_b, local_b, normal_b, uncompressed_length, argument_scale,
                        curve_kind, curve_x, curve_y, curve_offset, curve_coefficients, coefficient_offset,
                        damping, friction, friction_velocity, position, rotation, velocity, out,
-                       normal_force, deflection):
+                       normal_force, deflection, scratch):
     """Compiled :func:`fender_forces`: adds to ``out`` (B, 6), writes ``normal_force`` (n,) [N]
-    and ``deflection`` (n,) [m]. The curve arrays are the fields of :class:`~.tables.CurveArrays`."""
-    xa = np.zeros(3)
-    xb = np.zeros(3)
-    normal = np.zeros(3)
-    va = np.zeros(3)
-    vb = np.zeros(3)
+    and ``deflection`` (n,) [m]. The curve arrays are the fields of :class:`~.tables.CurveArrays`;
+    ``scratch`` (5, 3) work array (nothing is allocated, as :func:`~.hawsers.accumulate_hawsers`)."""
+    xa, xb, normal, va, vb = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
     for s in range(uncompressed_length.shape[0]):
         gap = _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, xb, normal)
         d = uncompressed_length[s] - gap

@@ -245,15 +245,14 @@ def _line(s, body_a, local_a, body_b, local_b, unstretched_length, argument_scal
 @njit(cache=True)
 def accumulate_hawsers(body_a, local_a, body_b, local_b, unstretched_length, argument_scale, curve_kind,
                        curve_x, curve_y, curve_offset, curve_coefficients, coefficient_offset, damping,
-                       position, rotation, velocity, broken, out, tensions):
+                       position, rotation, velocity, broken, out, tensions, scratch):
     """Compiled :func:`hawser_force`: adds to ``out`` (B, 6) and writes ``tensions`` (n,) [N].
 
-    The curve arrays are the fields of :class:`~.tables.CurveArrays`; ``broken`` (n,) bool.
+    The curve arrays are the fields of :class:`~.tables.CurveArrays`; ``broken`` (n,) bool;
+    ``scratch`` (4, 3) work array (nothing is allocated: the right-hand side is compiled without
+    reference counting, ``dynamics.compiled``).
     """
-    xa = np.zeros(3)
-    xb = np.zeros(3)
-    va = np.zeros(3)
-    vb = np.zeros(3)
+    xa, xb, va, vb = scratch[0], scratch[1], scratch[2], scratch[3]
     for s in range(unstretched_length.shape[0]):
         length, _, tension = _line(s, body_a, local_a, body_b, local_b, unstretched_length, argument_scale,
                                    curve_kind, curve_x, curve_y, curve_offset, curve_coefficients,

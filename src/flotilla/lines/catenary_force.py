@@ -292,15 +292,15 @@ def catenary_forces(model: CatenaryLineModel, kinematics: Kinematics,
 @njit(cache=True)
 def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, length, weight, stiffness,
                         joint_load, on_seabed, friction, max_strain, tolerance, max_iterations,
-                        position, rotation, out, fairlead_tension, anchor_tension, warm_start):
+                        position, rotation, out, fairlead_tension, anchor_tension, warm_start, points):
     """Compiled :func:`catenary_forces`: adds the line forces to ``out`` (B, 6), writes the
     tensions (n,) [N] and the solutions (H, V_F) into ``warm_start`` (n, 2), which it also
-    reads as the starting point. Returns ``(line, status)``: ``(-1, 0)`` when every line was
-    solved, else the first failing line and its status (see :func:`raise_line_error`); the
-    lines before it have been added to ``out``.
+    reads as the starting point; ``points`` (2, 3) work array (nothing is allocated: the
+    right-hand side is compiled without reference counting, ``dynamics.compiled``). Returns
+    ``(line, status)``: ``(-1, 0)`` when every line was solved, else the first failing line and
+    its status (see :func:`raise_line_error`); the lines before it have been added to ``out``.
     """
-    x_f = np.zeros(3)
-    x_a = np.zeros(3)
+    x_f, x_a = points[0], points[1]
     for i in range(body.shape[0]):
         b = body[i]
         c = anchor_body[i]
@@ -351,7 +351,7 @@ def catenary_force(model: CatenaryLineModel, kinematics: Kinematics,
     line, status = accumulate_catenary(*model.kernel_arguments(),
                                        np.ascontiguousarray(kinematics.position, dtype=float),
                                        np.ascontiguousarray(kinematics.rotation, dtype=float),
-                                       out, fairlead_tension, anchor_tension, warm_start)
+                                       out, fairlead_tension, anchor_tension, warm_start, np.zeros((2, 3)))
     if line >= 0:
         raise_line_error(model, kinematics, line, status)
     return out, fairlead_tension, anchor_tension
