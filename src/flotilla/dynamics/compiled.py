@@ -29,7 +29,6 @@ from ..forces.springs import accumulate_springs
 from ..lines.catenary_force import accumulate_catenary
 from ..model.model import Model
 from ..radiation.convolution import convolution_arrays, history_rows, memory_integral_cached, memory_integral_kernel
-from .state import StateLayout
 
 ModelArrays = namedtuple("ModelArrays", [
     "n_bodies", "mass", "inertia", "added_mass",

@@ -190,11 +190,9 @@ def contact_outputs(model, layout, y_out: np.ndarray, times: np.ndarray, log) ->
 @njit(cache=True)
 def accumulate_contacts(c, position, rotation, velocity, out):
     """Compiled :func:`contact_force`, added to ``out`` (B, 6)."""
-    tensions = c.h_tensions
     accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind, c.h_x,
                        c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping, position,
-                       rotation, velocity, c.broken, out, tensions, c.scratch)
-    n_f = c.f_length.shape[0]
+                       rotation, velocity, c.broken, out, c.h_tensions, c.scratch)
     accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
                        c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset, c.f_damping,
                        c.f_friction, c.f_friction_velocity, position, rotation, velocity, out, c.f_forces,
