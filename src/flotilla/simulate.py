@@ -30,10 +30,6 @@ from .waves.wave_field import elevation
 
 log = logging.getLogger(__name__)
 
-CONVOLUTION_STEPS_PER_KERNEL_STEP = MAX_STEP_SAMPLES
-"""With convolution radiation, the integrator step is limited to this many kernel steps
-(``radiation.convolution.MAX_STEP_SAMPLES``)."""
-
 MAX_TILT = np.radians(60.0)
 """A floating body whose roll or pitch exceeds this has capsized or gone unstable: stop."""
 
@@ -52,7 +48,7 @@ def integrator_options(model: Model) -> IntegrationOptions:
     s = model.settings
     limit = np.inf
     if np.any(model.radiation.convolution_kernel):
-        limit = CONVOLUTION_STEPS_PER_KERNEL_STEP * model.radiation.time_step
+        limit = MAX_STEP_SAMPLES * model.radiation.time_step
     max_step = min(s.max_step if s.max_step is not None else np.inf, limit, s.output_interval * 4)
     if model.moordyn is not None:
         max_step = min(max_step, model.moordyn.coupling_interval)
@@ -62,7 +58,7 @@ def integrator_options(model: Model) -> IntegrationOptions:
     if s.integrator == "rk4":
         if s.time_step > limit * (1 + 1e-9):
             raise ModelError(f"simulation.time_step: {s.time_step} s is longer than the radiation convolution "
-                             f"allows ({limit:.3g} s = {CONVOLUTION_STEPS_PER_KERNEL_STEP} kernel steps of "
+                             f"allows ({limit:.3g} s = {MAX_STEP_SAMPLES} kernel steps of "
                              f"{model.radiation.time_step} s); shorten it (rtol, atol and max_step do not apply to rk4)")
         return IntegrationOptions(method="rk4", fixed_step=s.time_step, rtol=s.rtol, atol=s.atol)
     return IntegrationOptions(method="rkv65", rtol=s.rtol, atol=s.atol, max_step=max_step)

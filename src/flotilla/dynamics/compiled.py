@@ -63,11 +63,13 @@ rows: position (B, 3), rotation (B, 3, 3), velocity (B, 6), forces (B, 6, N_SOUR
 tensions (n_springs,), line_tension (n_lines, 2), excitation, applied, acceleration (n,),
 inertia_global (B, 3, 3), matrix (n, n) the mass matrix, then its LU factor; right, solution
 (n + m,); J (m, n), Q, phi, multipliers (m,); X (n, m), S (m, m) of the Schur complement
-(``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor (fixed, set by
-:func:`new_workspace`), s_bounds (2, m) int that of S (``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns
-of J's rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and
-``cache`` arguments of a direct convolution (never written); nu (n,) the velocities flattened; system (n + m, n + m) of the pivoted fallback solve; points (2, 3) of the catenary lines. A kernel's results never stay in
-it: each call overwrites what it uses, so the kernels may share one."""
+(``dense_solve.schur_solve``); bounds (2, n) int the envelope of the mass matrix's factor
+(fixed, set by :func:`new_workspace`), s_bounds (2, m) int that of S
+(``dense_solve.lu_envelope``); columns (m, n), counts (m,) int the non-zero columns of J's
+rows; no_step (3,) zeros and no_cache (4, n): the ``step_cache`` and ``cache`` arguments of a
+direct convolution (never written); nu (n,) the velocities flattened; system (n + m, n + m) of
+the pivoted fallback solve; points (2, 3) of the catenary lines. A kernel's results never stay
+in it: each call overwrites what it uses, so the kernels may share one."""
 
 N_SOURCES = 6  # hydrostatic, radiation, excitation, connections, damping, user
 
@@ -90,9 +92,8 @@ def pack_model(model: Model, *, kernel_threshold: float = 1e-3, convolution_bloc
         values, derivatives, dt_ex = np.zeros((2, n)), np.zeros((2, n)), 1.0
     radiation = model.radiation
     has_convolution = bool(np.any(radiation.convolution_kernel))
-    conv = convolution_arrays(radiation.convolution_kernel if has_convolution else np.zeros((2, n, n)),
-                              radiation.time_step, threshold=kernel_threshold, reference=radiation.kernel,
-                              first_block=convolution_block)
+    conv = convolution_arrays(radiation.convolution_kernel, radiation.time_step, threshold=kernel_threshold,
+                              reference=radiation.kernel, first_block=convolution_block)
     f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     return ModelArrays(
         n_bodies=model.n_bodies, mass=f8(model.mass), inertia=f8(model.inertia),
@@ -393,7 +394,7 @@ def _accelerations(m, position, rotation, velocity, applied, mu, acceleration, J
     augmented system of ``EquationsOfMotion._constrained`` (Baumgarte's stabilisation), with the
     constraint Jacobian into J (m, n) and the multipliers lambda into multipliers (m,).
     ``M`` is factored in place by LU (``dense_solve``), the joints by the Schur complement;
-    ``numpy.linalg.solve`` only if a pivot is not positive."""
+    :func:`_fallback_solve` (row pivoting) only if a pivot is not positive."""
     w, jt, added_mass, mass, inertia = m.work, m.joints, m.added_mass, m.mass, m.inertia
     matrix, right, solution, inertia_global, Q, phi, X, S = w.matrix, w.right, w.solution, w.inertia_global, w.Q, \
         w.phi, w.X, w.S

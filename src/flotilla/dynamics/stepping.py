@@ -70,7 +70,7 @@ def _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new,
     """One attempted step [t, t + h]: the stages into k (s + 1, n) (k[0] = f), the new state
     into y_new and the embedded error into err; returns the error's RMS norm scaled by
     ``atol + rtol |y|`` (0 for a fixed-step method). Without numba's reference counting (no
-    allocation here or below): the right-hand sides of a step run about 2-4 us faster each."""
+    allocation here or below; ``dynamics.compiled``: the cuboid's right-hand side 5.2 -> 1.6 us)."""
     s = b.shape[0]
     n = y.shape[0]
     for i in range(n):
@@ -136,7 +136,8 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
     previous_rejected = False
     vel = slice(7 * b_count, 13 * b_count)
     # every field of m before the loop: a field read inside it defeats numba's reference-count
-    # pruning, and every call with m then counts all of m's arrays (~2.5 us a call, measured)
+    # pruning, and the calls with m then count all of m's arrays (1.6-1.9 us a call measured in
+    # a function with m used in a branch; see dynamics.compiled)
     has_events = m.contacts.sides.shape[0] > 0      # hawsers or fenders
     has_convolution, conv, has_joints = m.has_convolution, m.conv, m.joints.offsets[-1] > 0
     bad_body[0] = -1

@@ -29,20 +29,19 @@ per evaluation). The compiled engine evaluates *the same sum*, rearranged
 - **Far part**, lags from P on: it only needs velocities at least ``P - ahead`` samples old,
   and, with the kernel linear between its samples, it is *exactly* the linear interpolation in
   ``t`` of the grid sequence ``G_n = dt sum_{l >= P} K_l x_{n-l}`` (``x_j = nu_j``, half weight
-  on ``x_0``, the trapezoid's end). ``G`` is computed ahead, a block of ``block`` samples at a
-  time, by uniformly partitioned overlap-save FFT convolution (a frequency-domain delay line of
-  the input blocks' spectra; Stockham 1966, Wefers 2015): ``O(entries x lags / block)`` per
-  sample instead of ``O(entries x lags)`` per evaluation. ``ahead`` covers the longest step, so
-  the blocks a step reads are always complete (:func:`advance_far_field`). The lags are
-  partitioned non-uniformly (Gardner 1995): short blocks for the lags just past P, blocks a
-  constant ratio longer further out (:func:`far_levels`), each level an overlap-save
-  convolution of its own, which brings the work per sample to
-  ``O(entries x (ratio - 1) x levels)``, ``levels ~ log(lags / P) / log(ratio)``.
+  on ``x_0``, the trapezoid's end). ``G`` is computed ahead of the stored history, a block at a
+  time, by overlap-save FFT convolution with a frequency-domain delay line of the input
+  windows' spectra (Stockham 1966, Wefers 2015). ``ahead`` covers the longest step, so the
+  blocks a step reads are always complete (:func:`advance_far_field`). The lags are partitioned
+  non-uniformly (Gardner 1995): short blocks for the lags just past P, blocks a constant ratio
+  longer further out (:func:`far_levels`), each level an overlap-save convolution of its own:
+  ``O(entries x (ratio - 1) x levels)`` per sample, ``levels ~ log(lags / P) / log(ratio)``,
+  instead of ``O(entries x lags)`` per evaluation.
 
 The two agree with the direct sum to rounding (1e-12 relative, tests/radiation/
 test_partitioned_convolution.py). The first block and the ratio are chosen by
-:func:`choose_partition` to minimise the operation count per sample. FFTs inside numba come from rocket-fft (pocketfft, the library
-numpy and scipy use).
+:func:`choose_partition` to minimise the operation count per sample. FFTs inside numba come
+from rocket-fft (pocketfft, the library numpy and scipy use).
 """
 
 from __future__ import annotations
@@ -149,7 +148,7 @@ class ConvolutionMemory:
 
 ConvolutionArrays = namedtuple("ConvolutionArrays", [
     "rows", "cols", "near", "time_step", "ahead", "input_columns", "output_rows",
-    "level_block", "level_start", "level_parts", "level_spectra", "level_inputs",
+    "level_block", "level_parts", "level_spectra", "level_inputs",
     "spectra_re", "spectra_im", "inputs_re", "inputs_im", "values", "state", "total_re", "total_im",
 ])
 """The compiled convolution (:func:`convolution_arrays`). E significant entries ``(rows[e],
@@ -158,8 +157,8 @@ near part); ``time_step`` dt [s]; ``ahead`` (:data:`FAR_AHEAD`); ``input_columns
 ``output_rows`` the velocities and forces that occur.
 
 Far part: ``n_levels`` levels (0: none), level v with blocks of ``level_block[v]`` samples
-for the lags ``level_start[v]`` .. ``+ level_parts[v] * level_block[v] - 1`` (``level_start[v]
-= level_block[v] + ahead``; the levels tile the lags from P to the kernel's end, blocks
+for ``level_parts[v]`` partitions of lags starting at ``level_block[v] + ahead`` (the levels
+tile the lags from P to the kernel's end, blocks
 growing by a constant ratio: non-uniform partitioning, Gardner 1995). Flat, so that one type
 serves any number of levels: ``spectra_re``, ``spectra_im`` (real and imaginary parts), at
 ``level_spectra[v]`` the (Q, E, block + 1) array of ``dt`` times the FFT (length 2 block) of
@@ -276,8 +275,7 @@ def convolution_arrays(kernel: np.ndarray, dt: float, *, threshold: float = 1e-3
     return ConvolutionArrays(
         rows=rows, cols=cols, near=near, time_step=float(dt), ahead=int(ahead),
         input_columns=inputs_used.astype(np.int64), output_rows=np.unique(rows).astype(np.int64),
-        level_block=i8([b for b, _, _ in levels]), level_start=i8([s for _, s, _ in levels]),
-        level_parts=i8([q for _, _, q in levels]), level_spectra=i8(spectra_at), level_inputs=i8(inputs_at),
+        level_block=i8([b for b, _, _ in levels]), level_parts=i8([q for _, _, q in levels]), level_spectra=i8(spectra_at), level_inputs=i8(inputs_at),
         spectra_re=np.ascontiguousarray(spectra.real), spectra_im=np.ascontiguousarray(spectra.imag),
         inputs_re=np.zeros(size_inputs), inputs_im=np.zeros(size_inputs),
         values=np.zeros((len(levels), n_values, n)),

@@ -27,22 +27,23 @@ from __future__ import annotations
 import numpy as np
 
 
-def _nonzero_columns(array: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _nonzero_columns(array: np.ndarray) -> tuple[np.ndarray, np.ndarray | slice]:
     """``array`` (m, n, n) flattened to (m, n * n) and the indices of its columns that are not
     all zero: the radiation functions below work on those entries only, so that a model of many
     bodies without interaction (block-diagonal coefficients) costs memory and time in
-    proportion to its non-zero entries, not to (6N)^2."""
+    proportion to its non-zero entries, not to (6N)^2. When every column is non-zero the
+    indices are ``slice(None)``, so that ``flat[:, columns]`` is a view, not a copy."""
     flat = array.reshape(array.shape[0], -1)
-    return flat, np.flatnonzero(np.any(flat != 0.0, axis=0))
+    columns = np.flatnonzero(np.any(flat != 0.0, axis=0))
+    return flat, (slice(None) if len(columns) == flat.shape[1] else columns)
 
 
 def _scatter(values: np.ndarray, columns: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """(m, k) values of the flattened columns ``columns`` into zeros of ``(m,) + shape``
-    (``values`` itself, reshaped, when every column is there: no copy of a full matrix)."""
-    size = int(np.prod(shape))
-    if len(columns) == size:
+    (``values`` itself, reshaped, when ``columns`` is every column: no copy of a full matrix)."""
+    if isinstance(columns, slice):
         return values.reshape((values.shape[0],) + shape)
-    out = np.zeros((values.shape[0], size))
+    out = np.zeros((values.shape[0], int(np.prod(shape))))
     out[:, columns] = values
     return out.reshape((values.shape[0],) + shape)
 
@@ -75,7 +76,8 @@ def retardation_functions(omega: np.ndarray, damping: np.ndarray, t: np.ndarray)
     t = np.asarray(t, dtype=float)
     flat, columns = _nonzero_columns(damping)
     w = np.concatenate([[0.0], omega])                      # nodes
-    b = np.concatenate([np.zeros((1, len(columns))), flat[:, columns]], axis=0)
+    entries = flat[:, columns]
+    b = np.concatenate([np.zeros((1, entries.shape[1])), entries], axis=0)
     slopes = np.diff(b, axis=0) / np.diff(w)[:, None]         # (n_seg, k)
     at_zero = t * (w[-1] - w[0]) < 1e-9
     ti = np.where(at_zero, 1.0, t)[:, None]
@@ -95,7 +97,7 @@ def truncated(kernel: np.ndarray, n_lag: int) -> np.ndarray:
     """A new array of the first ``n_lag`` samples of ``kernel`` (n_t, n, n), built through its
     non-zero entries so that the peak memory stays near the size of the result."""
     flat, columns = _nonzero_columns(kernel[:n_lag])
-    if len(columns) == flat.shape[1]:
+    if isinstance(columns, slice):                  # every entry: a copy (views keep the probe alive)
         return np.array(kernel[:n_lag])
     return _scatter(flat[:, columns], columns, kernel.shape[1:])
 
@@ -183,8 +185,7 @@ def _transform(function, t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -
     non-zero entries only."""
     flat, columns = _nonzero_columns(kernel)
     weighted = function(np.outer(omega, t)) * _trapezoid_weights(np.asarray(t, dtype=float))[None]
-    data = flat if len(columns) == flat.shape[1] else flat[:, columns]
-    return _scatter(weighted @ data, columns, kernel.shape[1:])
+    return _scatter(weighted @ flat[:, columns], columns, kernel.shape[1:])
 
 
 def infinite_frequency_added_mass(omega: np.ndarray, added_mass: np.ndarray, t: np.ndarray,

@@ -142,6 +142,7 @@ import pickle
 import time as _time
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 from scipy import optimize
@@ -1093,9 +1094,15 @@ def _block_diagonal(systems: list[RadiationStateSpace]) -> RadiationStateSpace:
         cutoff_time=systems[0].cutoff_time, **{name: np.concatenate(flat[name]) for name in names})
 
 
+@lru_cache(maxsize=1)
+def _source_digest():
+    """sha256 of this module's source (read once per process)."""
+    return hashlib.sha256(pathlib.Path(__file__).read_bytes())
+
+
 def _digest(arguments):
     """sha256 of this module's source and of every input and option."""
-    digest = hashlib.sha256(pathlib.Path(__file__).read_bytes())
+    digest = _source_digest().copy()
     for value in arguments:
         if isinstance(value, np.ndarray) or (value is not None and not np.isscalar(value)):
             array = np.ascontiguousarray(value, dtype=float)
