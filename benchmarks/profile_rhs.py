@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from flotilla.case.load import LoadedCase, validate_case_data  # noqa: E402
 from flotilla.dynamics import compiled as C  # noqa: E402
 from flotilla.dynamics import stepping  # noqa: E402
-from flotilla.dynamics.state import StateLayout  # noqa: E402
+from flotilla.kinematics import StateLayout  # noqa: E402
 from flotilla.examples import EXAMPLES_DIRECTORY  # noqa: E402
 from flotilla.forces.damping import accumulate_damping  # noqa: E402
 from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402

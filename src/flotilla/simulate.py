@@ -19,7 +19,7 @@ from .conventions import euler_from_quaternion
 from .constraints.joints import joint_motion, violation_norms
 from .dynamics.contacts import ContactEvents, contact_outputs, events_table
 from .dynamics.equations import FORCE_SOURCES, EquationsOfMotion
-from .dynamics.state import StateLayout
+from .kinematics import StateLayout
 from .errors import IntegrationError, ModelError, SimulationError
 from .integrate import IntegrationOptions, integrate
 from .model.model import Model

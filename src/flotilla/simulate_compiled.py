@@ -15,7 +15,7 @@ from .dynamics.compiled import (NO_CACHE, N_SOURCES, breakdown_kernel, history_c
 from .dynamics import stepping
 from .dynamics.contacts import start_events
 from .dynamics.equations import warn_initial_violation
-from .dynamics.state import StateLayout
+from .kinematics import StateLayout
 from .errors import SimulationError
 from .integrate import METHODS
 from .radiation.convolution import restart_far_field

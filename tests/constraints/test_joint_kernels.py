@@ -13,7 +13,7 @@ from flotilla.constraints.joints import (BALL, FIXED, HINGE, PRISMATIC, JointMod
                                          joint_actuator_force, joint_motion, project_state, reaction_on_second_body,
                                          split_norms)
 from flotilla.conventions import quaternion_to_matrix
-from flotilla.dynamics.state import Kinematics, StateLayout
+from flotilla.kinematics import Kinematics, StateLayout
 
 REST = np.array([[0.0, 0.0, 2.87], [52.56, 0.0, 1.68], [105.12, 3.0, 1.9]])
 KINDS = [(k, earth) for earth in (False, True) for k in (HINGE, FIXED, BALL, PRISMATIC)]

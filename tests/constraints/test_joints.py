@@ -9,7 +9,7 @@ from flotilla.constraints.joints import (BALL, FIXED, HINGE, PRISMATIC, JointMod
                                          project_positions, project_velocities, reaction_on_second_body,
                                          redundant_joints, rest_kinematics)
 from flotilla.conventions import quaternion_to_matrix
-from flotilla.dynamics.state import Kinematics, StateLayout
+from flotilla.kinematics import Kinematics, StateLayout
 from flotilla.frequency.linear import _rotation
 
 REST = np.array([[0.0, 0.0, 2.87], [52.56, 0.0, 1.68]])

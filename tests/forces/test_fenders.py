@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from flotilla.conventions import quaternion_to_matrix, rotation_matrix_from_euler
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.forces.fenders import (accumulate_fenders, fender_event_values, fender_events, fender_forces,
                                      fender_model, kernel_arguments)
 from flotilla.forces.tables import Curve, curve_value

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from flotilla.conventions import quaternion_to_matrix, rotation_matrix_from_euler
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.forces.hawsers import (accumulate_hawsers, hawser_event_values, hawser_events, hawser_force,
                                      hawser_model, hawser_tensions, kernel_arguments)
 from flotilla.forces.tables import (Curve, check_polynomial, check_table, curve_value, evaluate_curve,

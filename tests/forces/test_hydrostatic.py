@@ -4,7 +4,7 @@ follows the heading (a barge yawed 90 deg resists roll with its own roll stiffne
 import numpy as np
 
 from flotilla.conventions import rotation_matrix_from_euler
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.forces.hydrostatic import HydrostaticModel, hydrostatic_force
 
 

@@ -4,7 +4,7 @@ mirror symmetry, tension-only behaviour."""
 import numpy as np
 
 from flotilla.conventions import rotation_matrix_from_euler
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.forces.springs import SpringModel, spring_force, spring_tensions
 
 

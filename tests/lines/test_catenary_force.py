@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from flotilla.conventions import rotation_matrix_from_euler
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.lines import LineError, LineSegment, solve_catenary
 from flotilla.lines.catenary_force import (
     CatenaryLine,

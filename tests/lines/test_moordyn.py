@@ -25,7 +25,7 @@ pytest.importorskip("moordyn")
 from scipy.optimize import fsolve  # noqa: E402
 
 from flotilla.conventions import rotation_matrix_from_euler  # noqa: E402
-from flotilla.dynamics.state import Kinematics  # noqa: E402
+from flotilla.kinematics import Kinematics  # noqa: E402
 from flotilla.errors import FlotillaError  # noqa: E402
 from flotilla.lines.moordyn_coupling import (  # noqa: E402
     MoorDynError,

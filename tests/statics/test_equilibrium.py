@@ -18,7 +18,7 @@ import yaml
 from flotilla.cli import main
 from flotilla.conventions import skew
 from flotilla.dynamics.equations import EquationsOfMotion
-from flotilla.dynamics.state import Kinematics
+from flotilla.kinematics import Kinematics
 from flotilla.errors import FlotillaError, ModelError
 from flotilla.examples import EXAMPLES_DIRECTORY, example_path
 from flotilla.frequency.linear import LinearSystem, _rotation, mooring_stiffness

@@ -58,7 +58,7 @@ from functools import cached_property
 import numpy as np
 
 from ..conventions import skew
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 
 HINGE, FIXED, BALL, PRISMATIC = 0, 1, 2, 3
 JOINT_TYPES: tuple[str, ...] = ("hinge", "fixed", "ball", "prismatic")

@@ -70,7 +70,7 @@ def contact_arrays(model) -> ContactArrays:
     values = dict(zip(_HAWSER, map(cast, _hawsers.kernel_arguments(hawsers))))
     values.update(zip(_FENDER, map(cast, _fenders.kernel_arguments(fenders))))
     m = fenders.count + 2 * hawsers.count
-    from .state import StateLayout
+    from ..kinematics import StateLayout
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
     contacts = ContactArrays(**values, h_breaking_load=f8(hawsers.breaking_load), broken=hawsers.no_breaks(),
                              sides=np.zeros(m, dtype=np.bool_), pending=np.zeros(m, dtype=np.bool_),

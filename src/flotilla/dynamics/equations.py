@@ -51,7 +51,7 @@ from ..constraints.joints import (constraint_terms, joint_actuator_force, projec
 from ..model.model import Model
 from ..radiation.convolution import ConvolutionMemory
 from .contacts import contact_force
-from .state import Kinematics, StateLayout
+from ..kinematics import Kinematics, StateLayout
 
 log = logging.getLogger(__name__)
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 
 
 @dataclass(frozen=True)

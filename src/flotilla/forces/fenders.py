@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from .point_loads import add_point_force, material_velocity, place_point
 from .tables import CurveArrays, curve_value, evaluate_packed, pack_curves
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from .point_loads import add_point_force, add_point_forces, material_velocity, place_point
 from .springs import end_points
 from .tables import Curve, CurveArrays, curve_value, evaluate_packed, invert_curve, pack_curves

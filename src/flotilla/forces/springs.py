@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from .point_loads import add_point_force, add_point_forces, point_position
 
 

@@ -13,7 +13,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..errors import SimulationError
 
 

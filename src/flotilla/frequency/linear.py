@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 
 from ..conventions import DOF_NAMES, quaternion_from_matrix, quaternion_to_matrix, skew
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..errors import ModelError
 from ..forces.hydrostatic import hydrostatic_force
 from ..forces.springs import spring_force

@@ -27,7 +27,7 @@ from typing import Sequence
 import numpy as np
 from numba import njit
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..forces.point_loads import add_point_force, add_point_forces, place_point
 from .catenary import (
     CONVERGED,

@@ -75,7 +75,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..errors import FlotillaError
 
 __all__ = [

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..case.load import body_index
 from ..case.schema import Case, FenderConnection, HawserConnection
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..errors import CaseFileError
 from ..forces.fenders import FenderModel, fender_model
 from ..forces.hawsers import HawserModel, hawser_model

@@ -50,7 +50,7 @@ from ..constraints.joints import _rotate_quaternions, constraint_terms
 from ..conventions import (DOF_NAMES, euler_from_rotation_matrix, quaternion_from_matrix,
                            quaternion_to_matrix, rotation_matrix_from_euler)
 from ..dynamics.equations import EquationsOfMotion
-from ..dynamics.state import Kinematics
+from ..kinematics import Kinematics
 from ..errors import ModelError
 
 log = logging.getLogger(__name__)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..conventions import euler_from_rotation_matrix, quaternion_to_matrix
+from .conventions import euler_from_rotation_matrix, quaternion_to_matrix
 
 
 @dataclass(frozen=True)
