@@ -222,7 +222,8 @@ def test_union_member_labels_are_not_part_of_the_path():
     assert error.path == "environment.water_depth"
     message = str(error)
     assert "constrained-float" not in message and "literal" not in message
-    assert "greater than 0" in message and "'infinite'" in message and "(got -5.0)" in message
+    # a negative number evidently meant a number: the 'infinite' alternative is not listed
+    assert "greater than 0" in message and "'infinite'" not in message and "(got -5.0)" in message
     assert message.count("environment.water_depth") == 1
 
 

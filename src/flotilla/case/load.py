@@ -106,6 +106,46 @@ def _alternatives(messages: list[str]) -> str:
     return " or ".join(messages)
 
 
+_MISMATCH = ("_type", "_parsing", "literal_error", "union_tag_invalid")
+"""Error kinds that say the input is of another kind than a union member expects."""
+
+
+def _union_member(loc: tuple, data: object) -> tuple[tuple, str | None]:
+    """Split a pydantic location at its first union member label: (the location up to it, the
+    label), or (loc, None) when no union member is on the way (``_field_path`` explains labels)."""
+    node = data
+    for position, item in enumerate(loc):
+        if isinstance(item, int):
+            node = node[item] if isinstance(node, list) and item < len(node) else None
+        elif isinstance(node, dict) and item in node:
+            node = node[item]
+        else:
+            return tuple(loc[:position]), str(item)
+    return tuple(loc), None
+
+
+def _evident_errors(errors: list[dict], data: object) -> list[dict]:
+    """Of a union's alternatives, keep the errors of the ones the input evidently meant: those
+    with the fewest kind mismatches (a five-number list meant the 6-vector, not the 6 x 6 matrix;
+    ``true`` for a depth meant the number, not 'infinite'). Ties keep every alternative."""
+    members: dict[tuple, dict[str, list[dict]]] = {}
+    for error in errors:
+        where, member = _union_member(tuple(error.get("loc", ())), data)
+        if member is not None:
+            members.setdefault(where, {}).setdefault(member, []).append(error)
+    dropped: set[int] = set()
+    for alternatives in members.values():
+        if len(alternatives) < 2:
+            continue
+        mismatches = {member: sum(any(e.get("type", "").endswith(k) for k in _MISMATCH) for e in group)
+                      for member, group in alternatives.items()}
+        fewest = min(mismatches.values())
+        for member, group in alternatives.items():
+            if mismatches[member] > fewest:
+                dropped.update(id(e) for e in group)
+    return [e for e in errors if id(e) not in dropped]
+
+
 def _error_path(error: dict, data: object) -> str:
     path = _field_path(tuple(error.get("loc", ())), data, missing=error.get("type") == "missing")
     if error.get("type") in ("union_tag_invalid", "union_tag_not_found"):
@@ -124,7 +164,8 @@ def validate_case_data(data: object, source: str = "<case>") -> Case:
     except ValidationError as exc:
         # one line per field: the alternatives of a union ("a number > 0 or 'infinite'") joined
         grouped: dict[str, tuple[list[str], str]] = {}
-        for error in exc.errors():
+        errors = _evident_errors(exc.errors(), data)
+        for error in errors:
             path = _error_path(error, data)
             value = error.get("input")
             show = error.get("type") not in ("missing", "union_tag_not_found") and not isinstance(value, dict)
@@ -132,7 +173,7 @@ def validate_case_data(data: object, source: str = "<case>") -> Case:
             if _message(error) not in messages:
                 messages.append(_message(error))
         lines = [f"{path or '<case file>'}: {_alternatives(messages)}{got}" for path, (messages, got) in grouped.items()]
-        first_path = _error_path(exc.errors()[0], data)
+        first_path = _error_path(errors[0], data)
         message = lines[0] if len(lines) == 1 else "\n  " + "\n  ".join(lines)
         error = CaseFileError("", f"invalid case file {source}: {message}", show_value=False)
         error.path = first_path

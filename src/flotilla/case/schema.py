@@ -12,11 +12,21 @@ import math
 import re
 from typing import Annotated, ClassVar, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+def _not_boolean(value):
+    """YAML ``true``/``false`` where a number belongs is a mistake, not 1 or 0."""
+    if isinstance(value, bool):
+        raise ValueError(f"a number is expected here, not the boolean {str(value).lower()}")
+    return value
+
+
+NotBoolean = BeforeValidator(_not_boolean)
+"""Refuses booleans in a numeric field (pydantic would otherwise read ``true`` as 1)."""
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False), NotBoolean]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False), NotBoolean]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False), NotBoolean]
 Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
 Vector6 = Annotated[list[FiniteFloat], Field(min_length=6, max_length=6)]
 
@@ -44,7 +54,7 @@ class FrequencyRange(Strict):
 
     start: PositiveFloat
     stop: PositiveFloat
-    count: Annotated[int, Field(ge=2, le=2000)]
+    count: Annotated[int, Field(ge=2, le=2000), NotBoolean]
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -72,7 +82,7 @@ class Hydrodynamics(Strict):
     interaction: bool = True
     radiation_cutoff_time: PositiveFloat | None = None
     kernel_time_step: PositiveFloat = 0.05
-    kernel_tolerance: Annotated[float, Field(gt=0, lt=1)] = 0.01
+    kernel_tolerance: Annotated[float, Field(gt=0, lt=1), NotBoolean] = 0.01
     infinite_frequency_added_mass: Literal["fitted", "database"] = "fitted"
 
     @model_validator(mode="after")
@@ -153,7 +163,7 @@ Matrix3 = Annotated[list[Vector3], Field(min_length=3, max_length=3)]
 
 class Body(Strict):
     name: Annotated[str, Field(min_length=1)]
-    hydrodynamics_name: Union[str, int, None] = None
+    hydrodynamics_name: Union[str, Annotated[int, NotBoolean], None] = None
     geometry: Geometry | None = None
     mass: PositiveFloat
     center_of_gravity: Vector3
@@ -470,7 +480,7 @@ class MoorDynLine(Strict):
     fairlead: Vector3
     anchor: Vector3
     length: PositiveFloat
-    segments: Annotated[int, Field(ge=1)] = 20
+    segments: Annotated[int, Field(ge=1), NotBoolean] = 20
 
 
 class MoorDynSettings(Strict):
@@ -549,9 +559,9 @@ class SpectrumWave(Strict):
     type: Literal["jonswap", "pierson_moskowitz"]
     hs: PositiveFloat
     tp: PositiveFloat
-    gamma: Annotated[float, Field(ge=1.0, le=20.0)] = 3.3
+    gamma: Annotated[float, Field(ge=1.0, le=20.0), NotBoolean] = 3.3
     direction: FiniteFloat = 180.0
-    seed: Annotated[int, Field(ge=0)] = 0
+    seed: Annotated[int, Field(ge=0), NotBoolean] = 0
     frequency_min: PositiveFloat | None = None
     frequency_max: PositiveFloat | None = None
 
@@ -571,7 +581,7 @@ class Simulation(Strict):
     output_interval: PositiveFloat = 0.5
     ramp_duration: NonNegativeFloat = 0.0
     integrator: Literal["rkv65", "rk4"] = "rkv65"
-    rtol: Annotated[float, Field(gt=0, lt=1)] = 1e-6
+    rtol: Annotated[float, Field(gt=0, lt=1), NotBoolean] = 1e-6
     atol: PositiveFloat = 1e-8
     time_step: PositiveFloat | None = None
     max_step: PositiveFloat | None = None
