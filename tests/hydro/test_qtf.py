@@ -134,3 +134,17 @@ def test_mean_drift_coefficients_complete_heading_pairs_and_interpolate():
         drift.interpolate(0.5, 0.5, 0.5)                   # (0.5, 0.5) not given
     with pytest.raises(HydroDataError, match=r"drift\.9 do not cover omega = 0\.7"):
         drift.interpolate(0.7, 0.0)
+
+
+def test_components_of_several_directions_take_their_heading_pair():
+    headings = (0.0, np.pi / 2)
+    qtf = _build(DIFFERENCE, _difference, headings=headings)
+    matrix = qtf.at_components([0.8, 0.5], [np.pi / 2, 0.0])
+    assert matrix[0, 1, 3] == pytest.approx(_difference(0.8, 0.5, np.pi / 2, 0.0, 3))
+    assert matrix[1, 0, 3] == pytest.approx(np.conj(_difference(0.8, 0.5, np.pi / 2, 0.0, 3)))
+    # halfway between the headings: the mean of the two heading nodes (linear in heading)
+    halfway = qtf.interpolate(0.8, 0.5, np.pi / 4, 0.0)[3]
+    assert halfway == pytest.approx(0.5 * (_difference(0.8, 0.5, 0.0, 0.0, 3)
+                                           + _difference(0.8, 0.5, np.pi / 2, 0.0, 3)))
+    with pytest.raises(HydroDataError, match=r"headings = \(180, 0\) deg"):
+        qtf.interpolate(0.8, 0.5, np.pi, 0.0)
