@@ -166,15 +166,15 @@ def _pair_sum(amplitude: np.ndarray, frequencies: np.ndarray, transfer: np.ndarr
         return _harmonic_sum(coefficients, harmonics, grid.step, carrier, times).real
     out = np.zeros((len(times), n_dofs))
     n = len(amplitude)
-    chunk = max(1, _CHUNK_ELEMENTS // max(n, 1))
+    # sum_i E_i(t) sum_j c_ij E'_j(t), c_ij = A_i A'_j Q_ij: one matrix product for all DOFs
+    stacked = np.transpose(products, (1, 2, 0)).reshape(n, n_dofs * n)        # [j, (dof, i)]
+    chunk = max(1, _CHUNK_ELEMENTS // max(n * n_dofs, 1))
     for begin in range(0, len(times), chunk):
         t = times[begin:begin + chunk]
         first = np.exp(-1j * np.outer(t, frequencies))                         # (T, n)
         other = np.conj(first) if kind == "difference" else first
-        for dof in range(n_dofs):
-            # sum_i E_i(t) sum_j c_ij E'_j(t), with c_ij = A_i A'_j Q_ij
-            out[begin:begin + chunk, dof] = np.einsum(
-                "ti,ti->t", first, other @ products[:, :, dof].T).real
+        inner = (other @ stacked).reshape(len(t), n_dofs, n)                  # [t, dof, i]
+        out[begin:begin + chunk] = np.einsum("ti,tdi->td", first, inner).real
     return out
 
 
