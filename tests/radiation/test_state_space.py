@@ -344,14 +344,14 @@ def test_f_iea_semi_agrees_with_the_external_fit():
 def test_vector_fitting_recovers_known_poles():
     """Relaxed vector fitting of an exact rational K_hat with three pairs and one real pole,
     from data on s = -i w only, starting from generic poles: the poles are recovered."""
-    from flotilla.radiation.state_space import _vector_fit_poles
+    from flotilla.radiation.state_space.poles import vector_fit_poles
     poles = np.array([-0.02 + 0.9j, -0.1 + 0.5j, -0.3 + 1.7j])
     residues = np.array([0.3 - 0.1j, 1.0 + 0.2j, -0.4 + 0.3j])
     w = np.linspace(0.01, 6.0, 800)
     s = -1j * w
     h = sum(r / (s - p) + np.conj(r) / (s - np.conj(p)) for r, p in zip(residues, poles))
     h = h + 0.5 / (s + 0.2)
-    pr, pc = _vector_fit_poles(s, h, n_pairs=3, n_real=1, bandwidth=2.0, min_decay=1e-4)
+    pr, pc = vector_fit_poles(s, h, n_pairs=3, n_real=1, bandwidth=2.0, min_decay=1e-4)
     found = np.sort_complex(pc)
     np.testing.assert_allclose(found, np.sort_complex(poles), rtol=1e-6)
     np.testing.assert_allclose(pr, [-0.2], rtol=1e-6)
@@ -389,14 +389,59 @@ def test_fit_cache(tmp_path, monkeypatch):
     assert len(list((tmp_path / "state_space").glob("*.pkl"))) == 2
 
 
+def test_fit_cache_key_covers_every_module_of_the_fit():
+    """The cache key holds the source of every module of the state-space package (found on
+    disk, so a new module is covered) and of the retardation functions."""
+    import pkgutil
+
+    import flotilla.radiation.state_space as package
+    from flotilla.radiation.state_space import cache
+
+    modules = set(cache.fit_modules())
+    own = {f"{package.__name__}.{info.name}" for info in pkgutil.iter_modules(package.__path__)}
+    assert own and own <= modules
+    assert {package.__name__, "flotilla.radiation.retardation"} <= modules
+
+
+@pytest.mark.parametrize("changed", ["flotilla.radiation.retardation",
+                                     "flotilla.radiation.state_space.passivity"])
+def test_a_change_of_a_fit_module_refits(tmp_path, monkeypatch, changed):
+    """A change in the source of one module the fit depends on gives another cache key, so the
+    next fit does not read the stored one but fits again."""
+    from flotilla.radiation.state_space import cache, matrix_fit
+
+    t = np.arange(0.0, 40.0 + DT / 2, DT)
+    K = (np.exp(-0.3 * t) * np.cos(1.2 * t))[:, None, None] * np.array([[2.0]])
+    w = np.linspace(0.05, 4.0, 80)
+    monkeypatch.setenv("FLOTILLA_CACHE", str(tmp_path))
+    calls = []
+    original = matrix_fit.fit_matrix
+    monkeypatch.setattr(matrix_fit, "fit_matrix", lambda *a: calls.append(1) or original(*a))
+    cache.source_digest.cache_clear()
+    fit_radiation(t, K, w)
+    fit_radiation(t, K, w)
+    assert len(calls) == 1                                     # the second one is read back
+    source = cache.module_source
+    monkeypatch.setattr(cache, "module_source",
+                        lambda name: source(name) + (b"\n# changed\n" if name == changed else b""))
+    cache.source_digest.cache_clear()
+    try:
+        fit_radiation(t, K, w)
+    finally:
+        monkeypatch.undo()
+        cache.source_digest.cache_clear()
+    assert len(calls) == 2
+    assert len(list((tmp_path / "state_space").glob("*.pkl"))) == 2
+
+
 def test_bodies_without_interaction_are_fitted_block_by_block(cuboid, monkeypatch):
     """Three identical bodies without interaction (block-diagonal kernels): one 6-DOF fit,
     reused for every body; the realisation is block-diagonal and each block's frequency
     response is the single body's, exactly; nothing realised or convolved between bodies."""
-    import flotilla.radiation.state_space as module
+    from flotilla.radiation.state_space import matrix_fit as module
     calls = []
-    original = module._fit_radiation
-    monkeypatch.setattr(module, "_fit_radiation", lambda *a: calls.append(1) or original(*a))
+    original = module.fit_matrix
+    monkeypatch.setattr(module, "fit_matrix", lambda *a: calls.append(1) or original(*a))
     n_body = 3
     K = np.zeros((len(cuboid.t), 6 * n_body, 6 * n_body))
     big = lambda a: np.kron(np.eye(n_body), np.ones((6, 6)))[None] * np.tile(a, (1, n_body, n_body))  # noqa: E731

@@ -1,7 +1,9 @@
 """Mooring lines: quasi-static elastic catenaries.
 
-- :mod:`.catenary`: the 2-D solver of one line (single or multi-segment), in numba, with a
-  Python entry point :func:`solve_catenary` and the line's profile.
+- :mod:`.catenary`: the Python entry point :func:`solve_catenary` of the 2-D solver of one
+  line (single or multi-segment) and the line's profile; the compiled solver is in
+  :mod:`.catenary_pieces` (the span of pieces of line) and :mod:`.catenary_solver` (Newton's
+  method, special cases, :func:`~.catenary_solver.solve_line`).
 - :mod:`.catenary_force`: the lines' forces on bodies, a frozen :class:`CatenaryLineModel`, a
   numpy reference :func:`catenary_forces` and the compiled kernel :func:`accumulate_catenary`.
 """

@@ -24,6 +24,8 @@ Discretisation (documented in ``docs/theory.md``):
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 
 
@@ -48,14 +50,67 @@ def _scatter(values: np.ndarray, columns: np.ndarray, shape: tuple[int, ...]) ->
     return out.reshape((values.shape[0],) + shape)
 
 
-def _trapezoid_weights(t: np.ndarray) -> np.ndarray:
-    """Weights of the trapezoid rule on the nodes ``t``."""
+def trapezoid_weights(t: np.ndarray) -> np.ndarray:
+    """(n_t,) weights of the trapezoid rule on the nodes ``t`` [s]. On a uniform grid (a
+    kernel's, ``m dt``) they are ``dt`` and ``dt / 2`` at the ends with ``dt = t[1] - t[0]``
+    (the differences of the nodes would carry their rounding)."""
+    t = np.asarray(t, dtype=float)
     w = np.zeros_like(t)
     if len(t) > 1:
         dt = np.diff(t)
-        w[:-1] += dt / 2
-        w[1:] += dt / 2
+        if np.all(np.abs(dt - dt[0]) <= 1e-9 * abs(dt[0])):
+            w[:] = dt[0]
+            w[0] *= 0.5
+            w[-1] *= 0.5
+        else:
+            w[:-1] += dt / 2
+            w[1:] += dt / 2
     return w
+
+
+class KernelTransform:
+    """Ogilvie's transforms of kernels sampled on the grid ``t`` [s], at the frequencies
+    ``omega`` [rad/s], by the trapezoid rule on the kernel grid (the kernel is zero after
+    ``Tc = t[-1]``)::
+
+        B(w)                = int_0^Tc K(t) cos(w t) dt      (:meth:`cosine_transform`)
+        w (A_inf - A(w))    = int_0^Tc K(t) sin(w t) dt      (:meth:`sine_transform`)
+        K_hat(w)            = int_0^Tc K(t) exp(i w t) dt    (:meth:`fourier_matrix`)
+
+    The one discretisation of these transforms: :func:`damping_from_kernel`,
+    :func:`added_mass_from_kernel` and the state-space fit (which applies one grid to many
+    entries) use it. ``kernel``: (n_t,) or (n_t, k) samples on ``t``.
+    """
+
+    def __init__(self, t: np.ndarray, omega: np.ndarray):
+        self.t = np.asarray(t, dtype=float)
+        self.omega = np.asarray(omega, dtype=float)
+        self.weights = trapezoid_weights(self.t)
+
+    @cached_property
+    def cosine(self) -> np.ndarray:
+        """(n_w, n_t) ``cos(w t)``."""
+        return np.cos(np.outer(self.omega, self.t))
+
+    @cached_property
+    def sine(self) -> np.ndarray:
+        """(n_w, n_t) ``sin(w t)``."""
+        return np.sin(np.outer(self.omega, self.t))
+
+    def _weighted(self, kernel: np.ndarray) -> np.ndarray:
+        return (self.weights * kernel.T).T
+
+    def cosine_transform(self, kernel: np.ndarray, n_omega: int | None = None) -> np.ndarray:
+        """``int K cos(w t) dt`` at the first ``n_omega`` frequencies (all by default)."""
+        return self.cosine[:n_omega] @ self._weighted(kernel)
+
+    def sine_transform(self, kernel: np.ndarray, n_omega: int | None = None) -> np.ndarray:
+        """``int K sin(w t) dt`` at the first ``n_omega`` frequencies (all by default)."""
+        return self.sine[:n_omega] @ self._weighted(kernel)
+
+    def fourier_matrix(self) -> np.ndarray:
+        """(n_w, n_t) complex weights ``W`` with ``W @ K = int K exp(i w t) dt``."""
+        return np.exp(1j * np.outer(self.omega, self.t)) * self.weights[None, :]
 
 
 def retardation_functions(omega: np.ndarray, damping: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -181,11 +236,12 @@ def damping_from_kernel(t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) ->
 
 
 def _transform(function, t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """``int_0^Tc K(t) function(w t) dt`` (n_w, n, n), trapezoid on the kernel grid, over the
-    non-zero entries only."""
+    """``int_0^Tc K(t) function(w t) dt`` (n_w, n, n) for ``function`` cos or sin
+    (:class:`KernelTransform`), over the non-zero entries only."""
     flat, columns = _nonzero_columns(kernel)
-    weighted = function(np.outer(omega, t)) * _trapezoid_weights(np.asarray(t, dtype=float))[None]
-    return _scatter(weighted @ flat[:, columns], columns, kernel.shape[1:])
+    transform = KernelTransform(t, omega)
+    apply = transform.cosine_transform if function is np.cos else transform.sine_transform
+    return _scatter(apply(flat[:, columns]), columns, kernel.shape[1:])
 
 
 def infinite_frequency_added_mass(omega: np.ndarray, added_mass: np.ndarray, t: np.ndarray,
