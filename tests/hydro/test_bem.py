@@ -312,3 +312,13 @@ def test_cylinder():
     # same excitation magnitude for waves along x and along y (surge vs sway)
     assert abs(db.excitation[0, 0, 0]) == pytest.approx(abs(db.excitation[0, 1, 1]), rel=0.02)
     assert np.all(np.diagonal(db.radiation_damping, axis1=1, axis2=2)[:, :3] > 0)
+
+
+def test_depth_criteria_use_the_dispersion_relation():
+    """The k h of the finite-depth checks is the dispersion relation's
+    (flotilla.waves.dispersion, one implementation): omega^2 h / g = k h tanh(k h)."""
+    from flotilla.hydro.bem import _wavenumber_depth
+    omega = np.array([0.05, 0.3, 1.0, 2.5, 6.0])
+    depth, gravity = 40.0, 9.81
+    kh = _wavenumber_depth(omega, depth, gravity)
+    np.testing.assert_allclose(kh * np.tanh(kh), omega ** 2 * depth / gravity, rtol=1e-13)

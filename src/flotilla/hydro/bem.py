@@ -68,6 +68,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BEMError, FlotillaError
+from ..waves.dispersion import wavenumber
 from .database import HydroDatabase
 from .geometry import (LID_DEPTH_FRACTION, BodyGeometry, build_body_meshes, merged_mesh,
                        mesh_hydrostatics, pressure_stiffness, quiet_capytaine)
@@ -185,14 +186,9 @@ def _check_inputs(bodies, omega, directions, water_depth, water_density, gravity
 
 
 def _wavenumber_depth(omega, water_depth, gravity):
-    """k h from the dispersion relation omega^2 h / g = k h tanh(k h) (Newton iterations)."""
-    target = np.asarray(omega, dtype=float) ** 2 * water_depth / gravity
-    kh = np.maximum(np.sqrt(target), target)
-    for _ in range(60):
-        f = kh * np.tanh(kh) - target
-        df = np.tanh(kh) + kh / np.cosh(np.minimum(kh, 300.0)) ** 2
-        kh = np.maximum(kh - f / df, 1e-300)
-    return kh
+    """k h [-] of the frequencies ``omega`` [rad/s] at the finite ``water_depth`` [m]
+    (:func:`flotilla.waves.dispersion.wavenumber`)."""
+    return wavenumber(np.asarray(omega, dtype=float), water_depth, gravity) * water_depth
 
 
 def _check_finite_depth(omega, water_depth, gravity):
