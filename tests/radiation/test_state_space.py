@@ -434,6 +434,19 @@ def test_a_change_of_a_fit_module_refits(tmp_path, monkeypatch, changed):
     assert len(list((tmp_path / "state_space").glob("*.pkl"))) == 2
 
 
+def test_fit_runs_with_one_blas_thread():
+    """Inside the fit's context every BLAS library runs one thread, and the previous numbers
+    are restored after it."""
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    from flotilla.radiation.state_space.fit import single_threaded_blas
+
+    before = [info["num_threads"] for info in threadpoolctl.threadpool_info()]
+    with single_threaded_blas():
+        inside = [info for info in threadpoolctl.threadpool_info() if info["user_api"] == "blas"]
+        assert inside and all(info["num_threads"] == 1 for info in inside)
+    assert [info["num_threads"] for info in threadpoolctl.threadpool_info()] == before
+
+
 def test_bodies_without_interaction_are_fitted_block_by_block(cuboid, monkeypatch):
     """Three identical bodies without interaction (block-diagonal kernels): one 6-DOF fit,
     reused for every body; the realisation is block-diagonal and each block's frequency

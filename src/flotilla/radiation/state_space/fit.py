@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import logging
 import time as _time
-from contextlib import contextmanager, nullcontext
+from contextlib import nullcontext
 
 import numpy as np
 
@@ -13,26 +13,25 @@ from . import matrix_fit
 from .cache import cache_path, fit_digest, read_fit, store_fit
 from .realisation import RadiationStateSpace, block_diagonal
 
+try:
+    from threadpoolctl import threadpool_limits
+except ImportError:         # a dependency (pyproject.toml); without it the threads are left alone
+    threadpool_limits = None
+
 log = logging.getLogger(__name__)
 
 
-@contextmanager
 def single_threaded_blas():
-    """Run the fit with one BLAS thread (restored afterwards), through ``threadpoolctl``.
+    """A context in which BLAS runs one thread (restored afterwards), by ``threadpoolctl``.
 
-    Every matrix of the fit is small (at most a few hundred rows): with one BLAS thread per
-    core such calls are slower, and much slower on a loaded machine where the threads spin
-    (benchmarks/results.md). Without ``threadpoolctl`` (a dependency of the package, but
-    perhaps absent from an environment) nothing is changed.
+    Every matrix of the fit is small (at most a few hundred rows): one BLAS thread per core
+    makes such calls slower, and much slower on a loaded machine, where the waiting threads
+    spin. Without ``threadpoolctl`` the threads are left as they are.
     """
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:
-        limits = nullcontext()
-    else:
-        limits = threadpool_limits(limits=1, user_api="blas")
-    with limits:
-        yield
+    if threadpool_limits is None:
+        log.debug("threadpoolctl is not installed: the fit runs with the default BLAS threads")
+        return nullcontext()
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def fit_radiation(time: np.ndarray, kernel: np.ndarray, omega: np.ndarray | None = None,
