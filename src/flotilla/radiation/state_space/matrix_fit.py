@@ -38,19 +38,7 @@ def fit_matrix(time, kernel, omega, added_mass, damping, added_mass_infinite, to
     dt = float(time[1] - time[0])
     Tc = float(time[-1])
     peak = np.abs(kernel).max(axis=0)
-    diag_peak = np.diag(peak).copy()
-
-    # -- which DOFs and entries -----------------------------------------------------------
-    kind = np.arange(n) % 6 >= 3
-    active = np.zeros(n, bool)
-    for rotational in (False, True):
-        same = kind == rotational
-        top = diag_peak[same].max() if same.any() else 0.0
-        active[same] = diag_peak[same] > inactive * top
-    scale = np.where(active, diag_peak, 0.0)
-    diag_scale = np.sqrt(np.outer(scale, scale))
-    significant = (peak > significance * diag_scale) & (diag_scale > 0)
-    significant = significant | significant.T               # pairs are handled together
+    scale, significant = _significant_entries(peak, significance, inactive)
     dropped = ~significant
 
     # -- frequency grid and shared transforms ---------------------------------------------
@@ -77,18 +65,7 @@ def fit_matrix(time, kernel, omega, added_mass, damping, added_mass_infinite, to
     dt_s = q * dt
     min_decay = 0.2 / max(Tc, 10 * dt)
 
-    # the reference's own distance from passivity: the negative part of the (scaled) symmetric
-    # damping matrix rebuilt from the kernel; a passive fit cannot be closer to the reference
-    # than that, so the damping target counts only the error beyond it
-    symmetric = 0.5 * (kernel + np.swapaxes(kernel, 1, 2)) * significant[None]
-    B_symmetric = damping_from_kernel(time, symmetric, omega)
-    s_inv = np.where(scale > 0, 1.0 / np.sqrt(np.where(scale > 0, scale, 1.0)), 0.0)
-    lam, V = np.linalg.eigh(B_symmetric * s_inv[None, :, None] * s_inv[None, None, :])
-    negative = np.einsum("wkm,wm,wjm->wkj", V, np.minimum(lam, 0.0), V)
-    s_dim = np.sqrt(scale)
-    gap = np.abs(negative) * s_dim[None, :, None] * s_dim[None, None, :]
-    pB_all = np.abs(B_symmetric).max(axis=0)
-    reference_gap = np.where(significant, gap.max(axis=0) / np.where(pB_all > 0, pB_all, 1.0), np.nan)
+    gap, reference_gap = _reference_gap(time, kernel, omega, significant, scale)
 
     def reference(kk, k, j):
         Bk = transform.cosine_transform(kk, len(omega))
@@ -121,14 +98,14 @@ def fit_matrix(time, kernel, omega, added_mass, damping, added_mass_infinite, to
                 asymmetry[k, k] = 0.0
             refs = [reference(sym, k, j)]
             target = EntryTarget(members, sym, time, q, omega_fit, len(omega), transform,
-                             min_decay, w_band)
+                                 min_decay, w_band)
             h = sym[::q]
             rows = int(min(150, (len(h) - 2) // 2))
             if rows < 2:
                 raise ValueError("kernel too short for a state-space fit")
             rec, ok = fit_entry(target, refs, era_svd(h, rows), dt_s, tolerance, max_order,
-                                  headroom * tolerance, (-1j * omega_vf, transform_vf @ sym),
-                                  vector_fit_order if coupling_rank(k, j) < 2 else 0)
+                                headroom * tolerance, (-1j * omega_vf, transform_vf @ sym),
+                                vector_fit_order if coupling_rank(k, j) < 2 else 0)
             for (a, b) in members:
                 errors[a, b], damping_errors[a, b], added_mass_errors[a, b] = rec["errors"][0]
             if not ok:
@@ -139,70 +116,133 @@ def fit_matrix(time, kernel, omega, added_mass, damping, added_mass_infinite, to
                        c0=rec["c"].copy())
             blocks.append(rec)
 
-    def prune(blocks):
-        """A realised coupling needs both diagonal entries (a PSD matrix with a zero diagonal
-        entry has a zero row)."""
-        while True:
-            diagonal = {b["members"][0][0] for b in blocks if len(b["members"]) == 1}
-            keep = [b for b in blocks if len(b["members"]) == 1
-                    or (b["members"][0][0] in diagonal and b["members"][0][1] in diagonal)]
-            kept = {id(b) for b in keep}
-            for b in blocks:
-                if id(b) not in kept:
-                    for (a, c_) in b["members"]:
-                        fallback[a, c_] = True
-            if len(keep) == len(blocks):
-                return keep
-            blocks = keep
-
-    blocks = prune(blocks)
+    blocks = _prune(blocks, fallback)
 
     # -- passivity ------------------------------------------------------------------------
     passivity_enforced = False
-    limit = tolerance * (1.0 + passivity_slack)
     if enforce_passivity and blocks:
-        # each round starts again from the unconstrained fits of the remaining entries
-        for _ in range(2 * n + 2):
-            for b in blocks:
-                b["c"] = b["c0"].copy()
-            before, after, changed = perturb_residues(blocks, n, scale, w_band)
-            if not changed:
-                break
-            passivity_enforced = True
-            update_allowance(blocks, scale)
-            beyond = []
-            for b in blocks:
-                e = b["target"].errors(b["pr"], b["pc"], b["c"], b["refs"], full=True)[0]
-                log.debug("after passivity enforcement %s: errors %s (before %s)",
-                          b["members"][0], np.round(e, 4), np.round(b["errors"][0], 4))
-                for (a, c_) in b["members"]:
-                    errors[a, c_], damping_errors[a, c_], added_mass_errors[a, c_] = e
-                if e.max() > limit:
-                    beyond.append(b)
-            # the couplings between bodies go first, then those within a body, then the
-            # diagonal entries: the enforcement is redone without the first class that fails
-            # (a body's own block is the one most likely to be passive on its own)
-            rank = lambda b: coupling_rank(*b["members"][0])  # noqa: E731
-            worst = max((rank(b) for b in beyond), default=-1)
-            dropped_now = {id(b) for b in beyond if rank(b) == worst}
-            keep = [b for b in blocks if id(b) not in dropped_now]
-            for b in blocks:
-                if id(b) in dropped_now:
-                    for (a, c_) in b["members"]:
-                        fallback[a, c_] = True
-            keep = prune(keep)
-            log.info("passivity enforced: violation %.2e -> %.2e; %d fit(s) beyond %.3g left to "
-                     "convolution", before, after, len(blocks) - len(keep), limit)
-            if len(keep) == len(blocks):
-                break
-            blocks = keep
-        else:
-            log.warning("passivity enforcement did not settle")
+        blocks, passivity_enforced = _passivity_rounds(
+            blocks, n, scale, w_band, tolerance * (1.0 + passivity_slack), fallback,
+            (errors, damping_errors, added_mass_errors))
 
     system = assemble(blocks, n, errors, damping_errors, added_mass_errors, fallback, dropped,
-                       asymmetry, scale, omega, w_band, Tc)
+                      asymmetry, scale, omega, w_band, Tc)
 
-    # -- report against the database --------------------------------------------------------
+    db_b, db_a = _database_errors(system, omega, added_mass, damping, added_mass_infinite)
+    system = replace(system, database_damping_errors=db_b, database_added_mass_errors=db_a,
+                     reference_passivity_gap=reference_gap)
+    check = passivity_grid([dict(pc=np.unique(system.state_pole[system.state_kind == 1]))], w_band) \
+        if system.n_states else np.zeros(1)
+    system = replace(system, passivity=passivity_violation(system, check),
+                     passivity_enforced=passivity_enforced)
+    report(system, _time.perf_counter() - started)
+    return system
+
+
+def _significant_entries(peak: np.ndarray, significance: float, inactive: float):
+    """(scale, significant): the diagonal peak of each active DOF (0 for an inactive one) and
+    the (n, n) mask of the entries to realise, symmetric (pairs are handled together)."""
+    n = len(peak)
+    diag_peak = np.diag(peak).copy()
+    kind = np.arange(n) % 6 >= 3
+    active = np.zeros(n, bool)
+    for rotational in (False, True):
+        same = kind == rotational
+        top = diag_peak[same].max() if same.any() else 0.0
+        active[same] = diag_peak[same] > inactive * top
+    scale = np.where(active, diag_peak, 0.0)
+    diag_scale = np.sqrt(np.outer(scale, scale))
+    significant = (peak > significance * diag_scale) & (diag_scale > 0)
+    significant = significant | significant.T               # pairs are handled together
+    return scale, significant
+
+
+def _reference_gap(time, kernel, omega, significant, scale):
+    """The reference's own distance from passivity: the negative part of the (scaled) symmetric
+    damping matrix rebuilt from the kernel, (n_w, n, n) in the kernel's units and its maximum
+    relative to each entry's damping peak (n, n). A passive fit cannot be closer to the
+    reference than that, so the damping target counts only the error beyond it."""
+    symmetric = 0.5 * (kernel + np.swapaxes(kernel, 1, 2)) * significant[None]
+    B_symmetric = damping_from_kernel(time, symmetric, omega)
+    s_inv = np.where(scale > 0, 1.0 / np.sqrt(np.where(scale > 0, scale, 1.0)), 0.0)
+    lam, V = np.linalg.eigh(B_symmetric * s_inv[None, :, None] * s_inv[None, None, :])
+    negative = np.einsum("wkm,wm,wjm->wkj", V, np.minimum(lam, 0.0), V)
+    s_dim = np.sqrt(scale)
+    gap = np.abs(negative) * s_dim[None, :, None] * s_dim[None, None, :]
+    pB_all = np.abs(B_symmetric).max(axis=0)
+    reference_gap = np.where(significant, gap.max(axis=0) / np.where(pB_all > 0, pB_all, 1.0), np.nan)
+    return gap, reference_gap
+
+
+def _prune(blocks, fallback):
+    """A realised coupling needs both diagonal entries (a PSD matrix with a zero diagonal
+    entry has a zero row)."""
+    while True:
+        diagonal = {b["members"][0][0] for b in blocks if len(b["members"]) == 1}
+        keep = [b for b in blocks if len(b["members"]) == 1
+                or (b["members"][0][0] in diagonal and b["members"][0][1] in diagonal)]
+        kept = {id(b) for b in keep}
+        for b in blocks:
+            if id(b) not in kept:
+                for (a, c_) in b["members"]:
+                    fallback[a, c_] = True
+        if len(keep) == len(blocks):
+            return keep
+        blocks = keep
+
+
+def _passivity_rounds(blocks, n, scale, w_band, limit, fallback, reports):
+    """Enforce the passivity of ``blocks`` (rounds of residue perturbation, each from the
+    unconstrained fits; after each, one class of the entries beyond ``limit`` is given up to the
+    convolution: couplings between bodies, then within a body, then diagonal entries).
+    Updates ``fallback`` and the (time, damping, added-mass) error matrices ``reports`` in
+    place; returns (the blocks kept, whether the residues were perturbed)."""
+    errors, damping_errors, added_mass_errors = reports
+    enforced = False
+    # each round starts again from the unconstrained fits of the remaining entries
+    for _ in range(2 * n + 2):
+        for b in blocks:
+            b["c"] = b["c0"].copy()
+        before, after, changed = perturb_residues(blocks, n, scale, w_band)
+        if not changed:
+            break
+        enforced = True
+        update_allowance(blocks, scale)
+        beyond = []
+        for b in blocks:
+            e = b["target"].errors(b["pr"], b["pc"], b["c"], b["refs"], full=True)[0]
+            log.debug("after passivity enforcement %s: errors %s (before %s)",
+                      b["members"][0], np.round(e, 4), np.round(b["errors"][0], 4))
+            for (a, c_) in b["members"]:
+                errors[a, c_], damping_errors[a, c_], added_mass_errors[a, c_] = e
+            if e.max() > limit:
+                beyond.append(b)
+        # the couplings between bodies go first, then those within a body, then the
+        # diagonal entries: the enforcement is redone without the first class that fails
+        # (a body's own block is the one most likely to be passive on its own)
+        rank = lambda b: coupling_rank(*b["members"][0])  # noqa: E731
+        worst = max((rank(b) for b in beyond), default=-1)
+        dropped_now = {id(b) for b in beyond if rank(b) == worst}
+        keep = [b for b in blocks if id(b) not in dropped_now]
+        for b in blocks:
+            if id(b) in dropped_now:
+                for (a, c_) in b["members"]:
+                    fallback[a, c_] = True
+        keep = _prune(keep, fallback)
+        log.info("passivity enforced: violation %.2e -> %.2e; %d fit(s) beyond %.3g left to "
+                 "convolution", before, after, len(blocks) - len(keep), limit)
+        if len(keep) == len(blocks):
+            break
+        blocks = keep
+    else:
+        log.warning("passivity enforcement did not settle")
+    return blocks, enforced
+
+
+def _database_errors(system, omega, added_mass, damping, added_mass_infinite):
+    """(damping, added-mass) errors (n, n) of the realised entries against the database curves,
+    relative to each entry's peak (NaN where not realised or not given)."""
+    n = system.n
     db_b = np.full((n, n), np.nan)
     db_a = np.full((n, n), np.nan)
     if damping is not None or added_mass is not None:
@@ -218,20 +258,12 @@ def fit_matrix(time, kernel, omega, added_mass, damping, added_mass_infinite, to
             pA = np.abs(dA).max(axis=0)
             e = np.abs(-fr.imag / omega[:, None, None] - dA).max(axis=0) / np.where(pA > 0, pA, 1.0)
             db_a = np.where(realised, e, np.nan)
-    system = replace(system, database_damping_errors=db_b, database_added_mass_errors=db_a,
-                     reference_passivity_gap=reference_gap)
-    check = passivity_grid([dict(pc=np.unique(system.state_pole[system.state_kind == 1]))], w_band) \
-        if system.n_states else np.zeros(1)
-    system = replace(system, passivity=passivity_violation(system, check),
-                     passivity_enforced=passivity_enforced)
-    report(system, _time.perf_counter() - started)
-    return system
+    return db_b, db_a
 
 
 def coupling_rank(k: int, j: int) -> int:
     """2 for an entry between two bodies, 1 within a body off the diagonal, 0 on the diagonal."""
     return 2 if k // 6 != j // 6 else int(k != j)
-
 
 
 def bandwidth(time, kernel, diag_peak):
