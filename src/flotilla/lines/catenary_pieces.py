@@ -25,11 +25,6 @@ towards the anchor by the friction ``cb w`` per metre down to zero (Jonkman's eq
 The equations are evaluated in a form without cancellation (``asinh(a) - asinh(b)`` written
 as ``asinh((a - b)(a + b) / (a sqrt(1 + b^2) + b sqrt(1 + a^2)))`` when ``a b >= 0``), which is
 regular as ``w -> 0`` (an elastic straight bar) and for buoyant pieces (``w < 0``).
-
-
-The equations are evaluated in a form without cancellation (``asinh(a) - asinh(b)`` written
-as ``asinh((a - b)(a + b) / (a sqrt(1 + b^2) + b sqrt(1 + a^2)))`` when ``a b >= 0``), which is
-regular as ``w -> 0`` (an elastic straight bar) and for buoyant pieces (``w < 0``).
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """Compiled solver of one line's catenary: Newton's method on the fairlead tensions, the
 special cases solved without it, and the entry point :func:`solve_line` (status codes below).
 
+Special cases solved without Newton's method (as in MoorPy): a line lying slack on the
 seabed and hanging vertically to the fairlead (``H = 0``); a fairlead on the seabed (the whole
 line grounded). The initial guess is Peyrot and Goulois' (1979), as in FAST and MAP++, raised
 by the elastic tension of a stretched line; a previous solution is used as a warm start when
