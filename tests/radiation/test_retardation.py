@@ -45,3 +45,35 @@ def test_cutoff_time_follows_decay():
     tc = cutoff_time(t, K, kernel_tolerance=0.01)
     # |K| < 0.01 for exp(-t/5) < 0.01, t > 23.0; the last crest above it is a bit earlier
     assert 19.0 < tc < 23.1
+
+
+def test_kernel_transform_against_closed_forms():
+    """Ogilvie's transforms of K = exp(-a t) (to t = 60 / a, where K ~ 1e-26):
+    int K cos = a / (a^2 + w^2), int K sin = w / (a^2 + w^2), and the Fourier weights give
+    their sum; trapezoid error O((a dt)^2)."""
+    from flotilla.radiation.retardation import KernelTransform
+    a, dt = 0.5, 0.002
+    t = np.arange(0.0, 60.0 / a + dt / 2, dt)
+    kernel = np.exp(-a * t)
+    omega = np.array([0.1, 0.7, 2.0, 5.0])
+    transform = KernelTransform(t, omega)
+    cosine, sine = a / (a ** 2 + omega ** 2), omega / (a ** 2 + omega ** 2)
+    np.testing.assert_allclose(transform.cosine_transform(kernel), cosine, rtol=1e-5)
+    np.testing.assert_allclose(transform.sine_transform(kernel), sine, rtol=1e-5)
+    np.testing.assert_allclose(transform.fourier_matrix() @ kernel, cosine + 1j * sine, rtol=1e-5)
+    np.testing.assert_allclose(transform.cosine_transform(kernel, 2), cosine[:2], rtol=1e-5)
+    # two columns at once, as the database-sized transforms use it
+    both = transform.sine_transform(np.stack([kernel, 2.0 * kernel], axis=1))
+    np.testing.assert_allclose(both, np.stack([sine, 2.0 * sine], axis=1), rtol=1e-5)
+
+
+def test_trapezoid_weights():
+    """Uniform grid: dt inside, dt / 2 at the ends (exactly, dt = t[1] - t[0]); any grid: the
+    rule integrates a linear function exactly."""
+    from flotilla.radiation.retardation import trapezoid_weights
+    t = np.arange(11) * 0.05
+    w = trapezoid_weights(t)
+    assert w[0] == w[-1] == 0.5 * (t[1] - t[0]) and np.all(w[1:-1] == t[1] - t[0])
+    uneven = np.array([0.0, 0.1, 0.35, 0.4, 1.0])
+    np.testing.assert_allclose(trapezoid_weights(uneven) @ (3.0 * uneven + 1.0), 1.5 + 1.0, rtol=1e-14)
+    assert trapezoid_weights(np.array([2.0])).tolist() == [0.0]
