@@ -11,6 +11,13 @@ import pytest
 
 REPOSITORY = Path(__file__).resolve().parents[2]
 CANDIDATES = (REPOSITORY.parent / "shared" / "data", Path("/work/shared/data"))
+RUN_FOLDER_VARIABLE = "FLOTILLA_TEST_RUN_FOLDER"
+"""Environment variable naming the test run's temporary folder (set by ``tests/conftest.py``)."""
+
+
+def under_ci() -> bool:
+    """True when the suite runs under continuous integration (``CI=true``)."""
+    return os.environ.get("CI", "").lower() == "true"
 
 
 def shared_data(*parts: str) -> Path:
@@ -20,7 +27,7 @@ def shared_data(*parts: str) -> Path:
         if path.exists() or Path(str(path) + ".1").exists():
             return path
     message = f"shared data {'/'.join(parts)} not found in {[str(c) for c in CANDIDATES]}"
-    if os.environ.get("CI", "").lower() == "true":
+    if under_ci():
         pytest.fail(message)
     pytest.skip(message)
 
@@ -37,6 +44,6 @@ def find_shared(*parts: str) -> Path:
 def needs(path: Path, suffix: str = "", what: str = "shared data"):
     """A mark skipping a test whose data file ``path + suffix`` is missing, except under CI,
     where the test runs (and fails on the missing file)."""
-    if Path(str(path) + suffix).exists() or os.environ.get("CI", "").lower() == "true":
+    if Path(str(path) + suffix).exists() or under_ci():
         return pytest.mark.usefixtures()
     return pytest.mark.skip(reason=f"{what} not available at {path}{suffix}")
