@@ -1,7 +1,5 @@
 """Excitation synthesised on a uniform grid (Taylor-FFT), Hermite interpolation, compiled kernel."""
 
-import time
-
 import numpy as np
 import pytest
 
@@ -215,20 +213,3 @@ def test_bad_input():
     with pytest.raises(ValueError):
         ExcitationGrid(time_step=0.1, values=np.zeros((3, 2)), derivatives=np.zeros((3, 2)),
                        t_end=1.0)                          # grid ends at 0.2 s
-
-
-def test_synthesis_is_fast():
-    """4000 components x 6 DOF x 3 h: < 1 s expected, asserted < 5 s (loaded machine)."""
-    waves = irregular_wave("jonswap", hs=2.5, tp=10, direction=np.pi, seed=1, duration=DURATION,
-                           depth=np.inf, g=G)
-    rng = np.random.default_rng(9)
-    keep = np.sort(rng.choice(waves.omega.size, 4000, replace=False))
-    omega = waves.omega[keep]
-    amplitudes = waves.complex_amplitudes()[keep, None] * _transfer(omega, rng)
-    start = time.perf_counter()
-    grid = synthesise(omega, amplitudes, DURATION)
-    elapsed = time.perf_counter() - start
-    print(f"synthesis of 4000 x 6 x {DURATION:g} s ({grid.n_intervals + 1} points, "
-          f"{grid.n_terms} terms): {elapsed:.3f} s")
-    assert grid.n_terms > 0
-    assert elapsed < 5.0

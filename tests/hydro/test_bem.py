@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
-pytest.importorskip("capytaine")
+from support.paths import optional_module
+
+optional_module("capytaine")
 
 from flotilla.errors import BEMError  # noqa: E402
 from flotilla.hydro.bem import BodyGeometry, cache_key, compute_database  # noqa: E402
@@ -178,9 +178,7 @@ def test_cache_hit(tmp_path, caplog):
                     panel_size=2.0, interaction=True, remove_irregular_frequencies=True)
     assert files[0].name == f"{key}.nc"
     caplog.set_level("INFO", logger="flotilla.hydro.bem")
-    start = time.perf_counter()
     second = run(bodies, **args)
-    assert time.perf_counter() - start < 2.0
     assert any("cache hit" in r.getMessage() for r in caplog.records)
     for name in ("omega", "directions", "added_mass", "radiation_damping", "excitation",
                  "added_mass_infinite", "added_mass_zero", "hydrostatic_stiffness",

@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from support.paths import optional_module
 import xarray as xr
 
-cpt = pytest.importorskip("capytaine")
+cpt = optional_module("capytaine")
 
 from flotilla import __version__  # noqa: E402
 from flotilla.errors import HydroDataError  # noqa: E402

@@ -431,10 +431,9 @@ def test_generalised_modes_rejected(tmp_path):
         read_wamit(prefix)
 
 
+@needs_rm3
 def test_copy_of_rm3_reads_the_same(tmp_path, rm3):
     """The reader does not depend on the header line of .1 (the IEA files have none)."""
-    if not Path(str(RM3) + ".1").exists():
-        pytest.skip("RM3 data not available")
     for suffix in (".3", ".hst", ".out"):
         shutil.copy(str(RM3) + suffix, tmp_path / f"rm3{suffix}")
     lines = Path(str(RM3) + ".1").read_text().splitlines()

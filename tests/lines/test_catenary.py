@@ -5,7 +5,6 @@ multi-segment lines, the profile, and the error messages."""
 import contextlib
 import io
 import math
-import time
 
 import numpy as np
 import pytest
@@ -14,6 +13,7 @@ from numba import njit
 from flotilla.errors import FlotillaError
 from flotilla.lines import LineError, LineInputError, solve_catenary
 from flotilla.lines.catenary import solve_line
+from support.paths import optional_module
 
 ISSUE_TOLERANCE = 5e-3        # issue 4: fairlead H and V within 0.5 % of MoorPy
 
@@ -21,7 +21,7 @@ ISSUE_TOLERANCE = 5e-3        # issue 4: fairlead H and V within 0.5 % of MoorPy
 @pytest.fixture
 def moorpy_catenary(monkeypatch):
     """MoorPy's solver, with its stray ``breakpoint()`` calls disabled and its prints muted."""
-    moorpy = pytest.importorskip("moorpy.Catenary")
+    moorpy = optional_module("moorpy.Catenary")
     monkeypatch.setenv("PYTHONBREAKPOINT", "0")
 
     def solve(X, Z, L, w, EA, CB=0.0, depth=0.0):
@@ -278,17 +278,16 @@ def _solve_many(count, lengths, weights, stiffnesses, loads, contact, friction, 
     return iterations
 
 
-def test_solve_time_per_line():
+def test_warm_start_iterations_per_line():
+    """Newton iterations per solve along a slow fairlead drift (as between time steps): the warm
+    start needs under 2.5 on average and under half of the cold start's (measured 1.84 and 5.08;
+    the solve time per line is in benchmarks/components.py)."""
     args = (np.array([850.0]), np.array([1100.0]), np.array([7.5e8]), np.zeros(1), True, 0.5)
-    _solve_many(10, *args, True)
     count = 20000
-    times = {}
-    for warm in (True, False):
-        start = time.perf_counter()
-        iterations = _solve_many(count, *args, warm)
-        times[warm] = (time.perf_counter() - start) / count * 1e6
-        print(f"warm start {warm}: {times[warm]:.2f} us per line, {iterations / count:.2f} iterations")
-    assert times[True] < 50.0                               # observed: ~1 us
+    warm = _solve_many(count, *args, True) / count
+    cold = _solve_many(count, *args, False) / count
+    assert warm < 2.5
+    assert warm < 0.5 * cold
 
 
 @pytest.mark.parametrize("state", [

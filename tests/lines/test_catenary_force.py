@@ -3,7 +3,6 @@ opposite end forces, mirror symmetry, the compiled kernel against the numpy refe
 starts, and the errors."""
 
 import math
-import time
 import warnings
 
 import numpy as np
@@ -213,22 +212,3 @@ def test_model_checks_and_seabed_handling():
         catenary_force(single, sunk, single.new_warm_start())
 
 
-def test_kernel_time_per_line():
-    model = CatenaryLineModel.from_lines(_spread(8), n_bodies=1)
-    kin = _kinematics([[0.0, 0.0, 0.0]], [(0.0, 0.0, 0.0)])
-    warm = model.new_warm_start()
-    out = np.zeros((1, 6))
-    tension = np.zeros(model.count)
-    anchor = np.zeros(model.count)
-    arguments = model.kernel_arguments()
-    position = kin.position.copy()
-    points = np.zeros((2, 3))
-    accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
-    steps = 2000
-    start = time.perf_counter()
-    for step in range(steps):
-        position[0, 0] = 5.0 * math.sin(2e-3 * step)          # a slow surge
-        accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
-    per_line = (time.perf_counter() - start) / steps / model.count * 1e6
-    print(f"accumulate_catenary: {per_line:.2f} us per line (warm start, called from Python)")
-    assert per_line < 50.0

@@ -14,13 +14,14 @@ MoorPy's catenary, when importable, is used as a second, independent reference.
 from __future__ import annotations
 
 import math
-import time
 import warnings
 
 import numpy as np
 import pytest
 
-pytest.importorskip("moordyn")
+from support.paths import optional_module
+
+optional_module("moordyn")
 
 from scipy.optimize import fsolve  # noqa: E402
 
@@ -293,7 +294,7 @@ def test_reference_point_offset_gives_the_same_loads_about_the_cog(tmp_path):
 
 def test_three_lines_symmetric_system_and_cost(tmp_path):
     """Three 120-deg lines: no net horizontal force or yaw moment at the neutral position; a
-    surge offset is resisted. Prints MoorDyn's cost per simulated second."""
+    surge offset is resisted (MoorDyn's cost per simulated second: benchmarks/components.py)."""
     radius_f, radius_a = 10.0, 410.0
     points, lines = [], []
     for k in range(3):
@@ -311,13 +312,10 @@ def test_three_lines_symmetric_system_and_cost(tmp_path):
         f0 = md.initialise(0.0, kinematics())[0]
         single_h = md.anchor_tensions()[0]
         assert np.all(np.abs(f0[[0, 1, 5]]) < 1e-3 * single_h * np.array([1, 1, radius_f]))
-        start = time.perf_counter()
         t = 0.0
         for k in range(200):  # 20 s at a 0.1-s coupling interval, 2 m surge ramp
             t += 0.1
             f = md.step(t, kinematics([2.0 * min(t / 10.0, 1.0), 0.0, 0.0]))[0]
-        cost = (time.perf_counter() - start) / 20.0
-        print(f"\nMoorDyn, 3 lines x 20 segments, dtM = 2 ms: {cost * 1e3:.1f} ms CPU per simulated s")
         assert f[0] < 0.0  # surge offset resisted
 
 

@@ -9,9 +9,11 @@ import math
 
 import numpy as np
 import pytest
+
+from support.paths import optional_module
 import yaml
 
-pytest.importorskip("moordyn")
+optional_module("moordyn")
 
 from flotilla.dynamics.equations import EquationsOfMotion  # noqa: E402
 from flotilla.errors import CaseFileError  # noqa: E402

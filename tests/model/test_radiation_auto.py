@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from support.cases import build_model, cuboid_case
-from support.paths import find_shared
+from support.paths import find_shared, shared_data
 
 SEMI = find_shared("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi")
 
@@ -37,8 +37,7 @@ def _semi(radiation):
 
 def test_fit_that_leaves_entries_to_convolution_is_not_used():
     """The IEA semi's fit leaves its surge/sway entries to the convolution: auto convolves all."""
-    if not (SEMI.parent / (SEMI.name + ".1")).exists():
-        pytest.skip("WAMIT IEA 15 MW semi data not available")
+    shared_data("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi.1")
     fitted = build_model(_semi("state_space"))
     assert fitted.radiation.method == "state_space" and fitted.radiation.state_space.fallback.any()
     model = build_model(_semi("auto"))

@@ -9,7 +9,6 @@ ConvolutionMemory, scipy's solve_ivp).
 
 import logging
 import pathlib
-import time as _time
 
 import numpy as np
 import pytest
@@ -23,7 +22,7 @@ from flotilla.radiation.state_space import (fit_radiation, frequency_response, i
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CUBOID = ROOT / "src" / "flotilla" / "examples" / "data" / "cuboid_single.nc"
-from support.paths import find_shared  # noqa: E402
+from support.paths import find_shared, shared_data  # noqa: E402
 
 RM3 = find_shared("wamit-rm3", "rm3")
 SEMI = find_shared("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi")
@@ -45,7 +44,7 @@ def _kernel(db, cutoff=None):
 
 @pytest.fixture(scope="module", autouse=True)
 def no_fit_cache():
-    """The fits here are timed and compared: no disk cache (see test_fit_cache)."""
+    """The fits here are compared with their inputs: no disk cache (see test_fit_cache)."""
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("FLOTILLA_CACHE", "")
         yield
@@ -55,10 +54,8 @@ class Case:
     def __init__(self, db, **options):
         self.db = db
         self.t, self.K = _kernel(db)
-        started = _time.perf_counter()
         self.ss = fit_radiation(self.t, self.K, db.omega, db.added_mass, db.radiation_damping,
                                 db.added_mass_infinite, tolerance=TOLERANCE, **options)
-        self.seconds = _time.perf_counter() - started
         # the realised kernel is the symmetric part (reciprocity), see the module docstring
         self.K_sym = 0.5 * (self.K + np.swapaxes(self.K, 1, 2))
         self.realised = self.ss.orders > 0
@@ -72,8 +69,7 @@ def cuboid():
 
 @pytest.fixture(scope="module")
 def rm3():
-    if not (RM3.parent / "rm3.1").exists():
-        pytest.skip("WAMIT RM3 data not available")
+    shared_data("wamit-rm3", "rm3.1")
     from flotilla.hydro import read_wamit
     return Case(read_wamit(str(RM3), water_density=1025))
 
@@ -127,12 +123,6 @@ def test_fit_reports_through_logging(cuboid, caplog):
         fit_radiation(cuboid.t, cuboid.K, cuboid.db.omega, max_order=6)
     text = " ".join(r.getMessage() for r in caplog.records)
     assert "states" in text and "dropped" in text and "convolution" in text
-
-
-def test_fitting_is_fast(case, request):
-    # requirement: the 6 x 6 cuboid in < 5 s, the 12 x 12 RM3 in < 20 s (measured ~2 s and ~7 s)
-    limit = {"cuboid": 5.0, "rm3": 20.0}[request.node.callspec.params["case"]]
-    assert case.seconds < limit
 
 
 # -- (a) time-domain accuracy --------------------------------------------------------------
@@ -317,8 +307,7 @@ def test_f_iea_semi_agrees_with_the_external_fit():
     deviates by <= 5 % (heave; the kernel's cut-off at Tc ~ 47 s is most of it) and 2 % (pitch);
     the two agree within 8-9 %. We also check that ours is the closer one to the database.
     """
-    if not (SEMI.parent / (SEMI.name + ".ss")).exists():
-        pytest.skip("IEA semi data not available")
+    shared_data("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi.ss")
     from flotilla.hydro import read_wamit
     with pytest.warns(UserWarning):                  # no .out file: reference point at origin
         db = read_wamit(str(SEMI), water_density=1025, water_depth=200)

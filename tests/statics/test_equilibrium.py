@@ -212,7 +212,6 @@ def test_fixed_body_stays_put():
     assert_balanced(eq)                      # the weld's reaction takes the static force
 
 
-@pytest.mark.skipif(not (EXAMPLES_DIRECTORY / "barge_quay.yaml").exists(), reason="no barge_quay example")
 def test_hawsers_and_fenders_barge_at_quay():
     """Nonlinear pretensioned hawsers pull the barge onto its fenders (about 18 cm towards the
     quay); two starts, one off the fenders, agree."""

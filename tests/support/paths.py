@@ -47,3 +47,13 @@ def needs(path: Path, suffix: str = "", what: str = "shared data"):
     if Path(str(path) + suffix).exists() or under_ci():
         return pytest.mark.usefixtures()
     return pytest.mark.skip(reason=f"{what} not available at {path}{suffix}")
+
+
+def optional_module(name: str):
+    """Import the optional package ``name`` (one of the ``test`` extras of pyproject.toml); skip
+    the calling test or module when it is not installed, except under CI, where the ImportError
+    fails it (CI installs the extras, so a missing one is a broken set-up)."""
+    if under_ci():
+        import importlib
+        return importlib.import_module(name)
+    return pytest.importorskip(name)

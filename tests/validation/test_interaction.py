@@ -17,6 +17,7 @@ from flotilla.examples import example_path
 from flotilla.frequency import natural_frequencies, response_amplitude_operators
 
 from support.cases import build_model
+from support.paths import optional_module
 
 PAPER_MULTIBODY_SURGE = 0.06   # rad/s, seed 001 sections 5.2-5.3
 
@@ -77,7 +78,7 @@ def test_far_apart_bodies_interaction(tmp_path):
     by less than 2 % (issue 3). In short waves (1.9-2.1 rad/s) the box scatters strongly and the
     effect decays only like 1/sqrt(distance), the 3-D far field: it is reported and must decrease
     with distance (measured: 12 % at 23 wavelengths, 5 % at 94)."""
-    pytest.importorskip("capytaine")
+    optional_module("capytaine")
     long_waves = [0.6, 0.65, 0.7]
     assert _interaction_effect(tmp_path, 1800.0, long_waves) < 0.02
     short_waves = [1.9, 2.0, 2.1]
