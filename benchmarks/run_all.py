@@ -34,8 +34,15 @@ def main() -> None:
         ("Hinged module grids of 2-32 bodies, 1-hour JONSWAP (issue 5c)", run("module_grid.py", "--duration", "3600")),
         ("IEA 15 MW semi-submersible, WAMIT, JONSWAP Hs 4 m Tp 10 s (issue 5d)", run("iea15_semi.py", "--duration", duration)),
         ("rkv65 against RK4 at equal accuracy (issue 5e)", run("integrators.py")),
+        ("Components: catenary solve, MoorDyn, excitation synthesis, state-space fits", run("components.py")),
     ]
-    text = [f"# Benchmark results\n\n{datetime.date.today()}, {platform.processor() or platform.machine()}, "
+    commit = subprocess.run(["git", "log", "-1", "--format=%h %cs"], capture_output=True, text=True,
+                            cwd=HERE).stdout.strip() or "unknown commit"
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                           text=True, cwd=HERE).stdout.strip()
+    commit += " (with uncommitted changes)" if dirty else ""
+    text = [f"# Benchmark results\n\n{datetime.date.today()}, commit {commit}, "
+            f"{platform.processor() or platform.machine()}, "
             f"Python {platform.python_version()}; one core. Real-time factor = simulated s / wall s of the "
             "stepping loop; start-up = case, database, kernels (numba cache warm).\n"]
     for title, body in sections:

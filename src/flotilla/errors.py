@@ -1,8 +1,13 @@
-"""The exception hierarchy of Flotilla, in one place.
+"""The exception and warning classes of Flotilla, in one place.
 
 Every error caused by a user's input derives from :class:`FlotillaError`; the command-line
 interface prints its message (no traceback) and exits non-zero. Programming errors are left
 as ordinary Python exceptions.
+
+Every warning derives from :class:`FlotillaWarning` (a ``UserWarning``), so that
+``warnings.simplefilter("error", FlotillaWarning)`` turns all of them into errors. Those that
+say a result may be physically doubtful derive from :class:`PhysicsWarning`, one class per kind
+of doubt, so that a caller can silence or escalate one kind alone.
 """
 
 from __future__ import annotations
@@ -61,3 +66,78 @@ class IntegrationError(FlotillaError):
     def __init__(self, message: str, *, time: float):
         self.time = time
         super().__init__(message)
+
+
+class LineError(FlotillaError):
+    """A mooring line that cannot be solved: it cannot reach its fairlead, the fairlead is
+    below the seabed, or the catenary iteration did not converge. Names the line."""
+
+    def __init__(self, message: str, *, line: str | None = None, status: int | None = None):
+        self.line = line
+        self.status = status
+        super().__init__(f"mooring line '{line}': {message}" if line is not None else message)
+
+
+class LineInputError(LineError, ValueError):
+    """Invalid line properties (non-positive length or stiffness, non-finite weight...)."""
+
+
+class MoorDynError(FlotillaError):
+    """MoorDyn could not read its input file, initialise, or advance: names the file and the
+    operation, and quotes MoorDyn's own messages when there are any."""
+
+
+# -- warnings ---------------------------------------------------------------------------------
+
+class FlotillaWarning(UserWarning):
+    """Base class of every warning Flotilla issues."""
+
+
+class PhysicsWarning(FlotillaWarning):
+    """The results may be physically doubtful; base class of the kinds below."""
+
+
+class HydroDataWarning(PhysicsWarning):
+    """A hydrodynamic database lacks or contradicts some data (a missing file or field, periods
+    in one file only, a value that differs between files) and a stated assumption takes its
+    place (zero coefficients, deep water, the reference point at the origin...)."""
+
+
+class RadiationWarning(PhysicsWarning):
+    """The radiation model is of doubtful accuracy: kernels that do not rebuild B(w) within the
+    tolerance at their cut-off, negative diagonal damping in the database, or an
+    infinite-frequency added mass other than the one asked for."""
+
+
+class MassBalanceWarning(PhysicsWarning):
+    """A floating body's mass differs from its displaced mass: it is not in equilibrium at its
+    given draft and heaves to another mean position."""
+
+
+class PlacementWarning(PhysicsWarning):
+    """Interacting bodies are not where the BEM computation placed them, so the excitation
+    phases and the coupling coefficients belong to other positions."""
+
+
+class WaveSpectrumWarning(PhysicsWarning):
+    """A wave spectrum is truncated to the hydrodynamic database's frequencies and a noticeable
+    part of its energy is left out."""
+
+
+class MooringWarning(PhysicsWarning):
+    """A mooring line is modelled otherwise than its input suggests (an anchor above the seabed
+    makes a line asked to rest on the seabed a suspended one)."""
+
+
+class MoorDynInitialConditionWarning(MooringWarning, RuntimeWarning):
+    """MoorDyn's static initial condition did not converge: the initial line loads are
+    unreliable. Also a ``RuntimeWarning``, the class it was issued as before."""
+
+
+class LeftOutWarning(FlotillaWarning):
+    """A part of the model is left out of an analysis that cannot include it (MoorDyn lines in
+    the static equilibrium or the frequency-domain model)."""
+
+
+class TruncatedResultsWarning(FlotillaWarning):
+    """The results hold only part of what happened (more events than the event log holds)."""

@@ -71,7 +71,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 from .database import HydroDatabase
 from .hydrostatics import gravity_stiffness
 
@@ -321,7 +321,7 @@ def read_wamit(prefix: str | os.PathLike, body_indices: Sequence[int] | None = N
     if len(missing) or len(extra):
         warnings.warn(f"WAMIT run {label}: periods {missing.tolist()} s are in .1 but not in .3, "
                       f"{extra.tolist()} s in .3 but not in .1; only the common ones are kept",
-                      stacklevel=2)
+                      HydroDataWarning, stacklevel=2)
         common = _match(periods, periods3) >= 0
         periods, omega = periods[common], omega[common]
         added_mass, damping = added_mass[common], damping[common]
@@ -368,7 +368,7 @@ def read_wamit(prefix: str | os.PathLike, body_indices: Sequence[int] | None = N
             buoyancy = None
     else:
         warnings.warn(f"WAMIT run {label}: no {out_path.name}; reference points (XBODY) are taken "
-                      f"as (0, 0, 0) and the centre of gravity at the body origin", stacklevel=2)
+                      f"as (0, 0, 0) and the centre of gravity at the body origin", HydroDataWarning, stacklevel=2)
         gravity_centres = reference_points.copy()
         if displaced_volume is not None:
             volumes = np.atleast_1d(np.asarray(displaced_volume, dtype=float))
@@ -391,7 +391,7 @@ def read_wamit(prefix: str | os.PathLike, body_indices: Sequence[int] | None = N
         metadata["center_of_gravity"] = gravity_centres.tolist()
     else:
         warnings.warn(f"WAMIT run {label}: no {hst_path.name}; no hydrostatic stiffness",
-                      stacklevel=2)
+                      HydroDataWarning, stacklevel=2)
 
     version = f" {out.version}" if out is not None and out.version else ""
     db = HydroDatabase(
@@ -431,12 +431,12 @@ def _constants(out: WamitOutput | None, gravity: float | None, ulen: float | Non
         if out.gravity is not None:
             if gravity is not None and not np.isclose(gravity, out.gravity):
                 warnings.warn(f"WAMIT run {label}: gravity {gravity} replaced by the .out value "
-                              f"{out.gravity}", stacklevel=3)
+                              f"{out.gravity}", HydroDataWarning, stacklevel=3)
             g = out.gravity
         if out.ulen is not None:
             if ulen is not None and not np.isclose(ulen, out.ulen):
                 warnings.warn(f"WAMIT run {label}: ulen {ulen} replaced by the .out value "
-                              f"{out.ulen}", stacklevel=3)
+                              f"{out.ulen}", HydroDataWarning, stacklevel=3)
             length = out.ulen
     if g <= 0 or length <= 0:
         raise HydroDataError(f"WAMIT run {label}: gravity ({g}) and ULEN ({length}) must be positive")
@@ -449,7 +449,7 @@ def _depth(out: WamitOutput | None, water_depth: float | None, label: str) -> fl
     if water_depth is not None:
         return float(water_depth) if water_depth > 0 else math.inf
     warnings.warn(f"WAMIT run {label}: water depth unknown (no .out); assuming deep water",
-                  stacklevel=3)
+                  HydroDataWarning, stacklevel=3)
     return math.inf
 
 
