@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import os
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,13 @@ import yaml
 from flotilla.case.load import LoadedCase, validate_case_data
 from flotilla.examples import EXAMPLES_DIRECTORY, example_path
 from flotilla.model.compile import compile_case
+
+from .paths import RUN_FOLDER_VARIABLE
+
+try:
+    import fcntl
+except ImportError:                     # not POSIX: no lock, workers may fit the same twice
+    fcntl = None
 
 TC1 = yaml.safe_load(example_path("tc1").read_text())
 
@@ -22,11 +31,30 @@ def cuboid_case(**changes) -> dict:
     return data
 
 
+@contextlib.contextmanager
+def fit_lock(data: dict):
+    """Hold the test run's lock while a case that may fit a state-space realisation compiles,
+    so that xdist workers asking for the same fit make it once: the second waits and reads the
+    first's entry from the run's FLOTILLA_CACHE (tests/conftest.py)."""
+    radiation = (data.get("simulation") or {}).get("radiation", "auto")
+    folder = os.environ.get(RUN_FOLDER_VARIABLE)
+    if fcntl is None or folder is None or radiation == "convolution" or not data.get("hydrodynamics"):
+        yield
+        return
+    with open(Path(folder) / "state-space-fit.lock", "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
 def build_model(data: dict, *, database=None):
     """Validate and compile a case dict; relative paths resolve against the examples folder."""
     case = validate_case_data(data, "<test>")
     loaded = LoadedCase(case, Path(EXAMPLES_DIRECTORY), yaml.safe_dump(data), "<test>")
-    return compile_case(loaded, database=database, progress=False)
+    with fit_lock(data):
+        return compile_case(loaded, database=database, progress=False)
 
 
 def critical_damping(model, dof: int, omega: float) -> float:

@@ -18,6 +18,7 @@ from flotilla.simulate import simulate
 
 
 CASE = yaml.safe_load(example_path("barge_quay").read_text())
+"""The example as written (YAML 1.1 reads some numbers such as 2.0e5 as text: float() them)."""
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +63,7 @@ def test_fenders_deflect_as_the_motion_says_and_push_only_in_contact(results):
 
 def _polyester(strain_percent: np.ndarray) -> np.ndarray:
     """The case's tension curve [N]: polynomial without constant term in the strain [%]."""
-    c1, c2, c3 = CASE["connections"][0]["tension_curve"]["polynomial"]
+    c1, c2, c3 = (float(c) for c in CASE["connections"][0]["tension_curve"]["polynomial"])
     return strain_percent * (c1 + strain_percent * (c2 + strain_percent * c3))
 
 
@@ -76,8 +77,9 @@ def test_line_tensions_follow_the_motion_and_hold_their_pretension_at_rest(resul
     for i, line in enumerate(lines):
         anchor = np.array(line["anchor"])
         rest = np.linalg.norm(np.array(line["point"]) - anchor)
-        roots = np.roots([line["tension_curve"]["polynomial"][2], line["tension_curve"]["polynomial"][1],
-                          line["tension_curve"]["polynomial"][0], -line["pretension"]])
+        c1, c2, c3 = (float(c) for c in line["tension_curve"]["polynomial"])
+        pretension, damping = float(line["pretension"]), float(line["damping"])
+        roots = np.roots([c3, c2, c1, -pretension])
         strain_at_rest = float(roots[np.isreal(roots) & (roots.real > 0)].real[0])
         unstretched = rest / (1.0 + strain_at_rest / 100.0)
         position, velocity = _point_motion(results, line["point"])
@@ -86,10 +88,10 @@ def test_line_tensions_follow_the_motion_and_hold_their_pretension_at_rest(resul
         elongation = length - unstretched
         rate = np.einsum("ti,ti->t", r / length[:, None], velocity)
         expected = np.where(elongation > 0.0,
-                            np.maximum(_polyester(100.0 * elongation / unstretched) + line["damping"] * rate, 0.0),
+                            np.maximum(_polyester(100.0 * elongation / unstretched) + damping * rate, 0.0),
                             0.0)
         recorded = tension.sel(line=line["name"], end="fairlead").values
-        np.testing.assert_allclose(recorded, expected, rtol=0, atol=1e-6 * line["pretension"],
+        np.testing.assert_allclose(recorded, expected, rtol=0, atol=1e-6 * pretension,
                                    err_msg=line["name"])
     np.testing.assert_allclose(tension.isel(time=0).values, 2.0e5, rtol=1e-9)
     assert float(tension.max()) < 6.0e6                                # below the breaking load

@@ -148,9 +148,11 @@ def test_every_kernel_kind_has_a_compiled_case():
 
 def _kind_output(ds, kind: str) -> np.ndarray:
     """The results that the kernel of ``kind`` produces."""
-    section, _ = kind.split(":")
+    section, kind_type = kind.split(":")
     if section == "connection":
-        return ds.connection_force.values
+        name = {"spring": "connection_force", "catenary": "line_tension", "hawser": "line_tension",
+                "fender": "fender_force"}[kind_type]
+        return ds[name].values
     if section == "joint":
         return ds.joint_force.values
     source = {"radiation": "radiation", "waves": "excitation", "damping": "damping"}[section]

@@ -334,13 +334,13 @@ def test_fixed_body_is_held_and_keeps_its_hydrodynamics():
 
 # -- (e) drift ---------------------------------------------------------------------------------
 DRIFT_DURATION = 3600.0
-"""[s]; the issue asks for 3 hours (10800 s), which passes too but takes 100 s."""
+"""[s]; the issue asks for 3 hours (10800 s), which passes too but runs three times as long."""
 
 
 @pytest.mark.slow
 def test_no_drift_over_one_hour():
     """Oblique JONSWAP sea (Hs 2.5 m, Tp 10 s, 135 deg) on the hinged pair of the example (its own
-    asymmetric mooring), for 1 hour: 3 hours took the reference engine 100 s, too long for CI;
+    asymmetric mooring), for 1 hour: 3 hours with the reference engine are too long for CI;
     run with DURATION = 10800 they gave 5e-13 m at the outputs.
     To keep it short: RK4 with 0.5 s steps
     (the drift of one step, before projection, is ~3e-5 m, so without projection it would

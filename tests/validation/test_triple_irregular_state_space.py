@@ -14,9 +14,9 @@ cut-off, default fit options), exactly as the triple tests of ``test_state_space
 and the benchmark, and waves, damping and simulation settings are not inputs of the fit, so the
 cached realisation (``flotilla.cache``; 474 states, 21 of 154 significant entries realised, 133
 convolved) is shared with them (checked: the same cache entry): whichever test comes first fits
-it (measured 84 s on an idle machine, about 145 s with the other core busy), the others read it
-from the cache in 0.1 s. (Under pytest-xdist, two workers that both start before either has
-written the entry both fit it; with ``FLOTILLA_CACHE=`` every build refits.)
+it, the others read it from the run's cache (``tests/conftest.py`` gives each run an empty one;
+``support.cases.build_model`` holds a lock of the run while it compiles, so two xdist workers do
+not fit it twice). The fit's cost is in ``benchmarks/results.md`` (triple hinged start-up).
 
 What is compared, tolerances and why:
 
@@ -44,9 +44,7 @@ What is compared, tolerances and why:
   -0.12 %, -0.11 %, -0.08 % and pitch -0.15 %, -0.10 %, -0.11 %: with the slow oscillation damped
   the two methods agree at wave frequency for every body.
 
-Wall time (2-core machine, fit cached): 13-14.5 s per case (two 3600 s runs of about 4 s of
-integration each, plus output and set-up), 27-29 s for the file; the first case took 160 s with
-a cold cache. Marked slow as the other tests that use the triple cuboid's fit.
+Marked slow as the other tests that use the triple cuboid's fit (two 3600 s runs per case).
 """
 
 import numpy as np
