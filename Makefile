@@ -5,13 +5,16 @@ VENV   ?= .venv
 PY      = $(VENV)/bin/python
 DEMO    = demo_output
 
-.PHONY: demo test benchmark clean
+.PHONY: demo test test-ci benchmark clean
 
 demo: $(VENV)/.installed
 	$(VENV)/bin/flotilla run --example tc1 -o $(DEMO)/tc1.nc --plot $(DEMO)/tc1_motions.png
 
 test: $(VENV)/.installed-test
-	$(PY) -m pytest -q -n 2   # the two cores of CI (pytest-xdist)
+	$(PY) -m pytest -q -n 2   # the two cores of CI (pytest-xdist); each run its own empty FLOTILLA_CACHE
+
+test-ci: $(VENV)/.installed-test
+	CI=true $(PY) -m pytest -q -n 2   # as CI: an empty numba cache too, missing data and extras fail
 
 benchmark: $(VENV)/.installed
 	$(PY) benchmarks/run_all.py
