@@ -6,7 +6,8 @@ Kinds: every connection type and joint type of the case schema, every radiation 
 case is the single Space@Sea cuboid (``tc1``'s body, 10 s, fixed RK4 steps of 0.05 s in both
 engines, so that both take the same steps) started off its rest position, with that kind alone
 added. Each checks that the compiled engine ran (``attrs["engine"]``), that the kind's own output
-is not zero (so the kernel acted), and that it and the motions agree with the reference engine.
+exceeds 1e-3 of the body's weight (so the kernel acted), and that it and the motions agree with
+the reference engine.
 
 Tolerances: motions within 1e-5 of the largest motion and each kind's output within 1e-4 of its
 own largest value. The engines differ by design only in the compiled convolution's per-step
@@ -59,7 +60,7 @@ def _connection(connection: dict) -> dict:
 
 
 JOINT_START = {"hinge": ([0, 0, 0, 0, 0, 5.0], [0, 0, 0, 0, 0, 0.5]),        # about its axis (z)
-               "prismatic": ([0, 0, 0.5, 0, 0, 0], [0, 0, 0.1, 0, 0, 0]),      # along its axis (z)
+               "prismatic": ([2.0, 0, 0, 0, 0, 0], [0.2, 0, 0, 0, 0, 0]),      # along its axis (x)
                "fixed": ([0.0] * 6, [0.0] * 6),
                "ball": ([0, 0, 0, 3.0, -2.0, 5.0], [0, 0, 0, 0.5, 0, -0.5])}
 """Initial displacement and velocity consistent with each joint to the earth at the CoG."""
@@ -99,8 +100,8 @@ CASES: dict[str, typing.Callable[[], dict]] = {
         {"type": "catenary", "name": "line", "body": "cuboid", "fairlead": [22.5, 22.5, -5.0],
          "anchor": [450.0, 450.0, -175.0], "length": 640.0, "weight": 1060.0, "stiffness": 6.0e8}),
     "connection:hawser": lambda: _connection(
-        {"type": "hawser", "name": "line", "body": "cuboid", "point": [22.5, 0.0, 2.0],
-         "anchor": [80.0, 0.0, 3.0], "tension_curve": POLYESTER, "pretension": 2.0e5,
+        {"type": "hawser", "name": "line", "body": "cuboid", "point": [-22.5, 0.0, 2.0],
+         "anchor": [-80.0, 0.0, 3.0], "tension_curve": POLYESTER, "pretension": 2.0e5,
          "damping": 2.0e4}),
     "connection:fender": lambda: _connection(
         {"type": "fender", "name": "line", "body": "cuboid", "point": [22.5, 0.0, 0.0],
@@ -108,14 +109,14 @@ CASES: dict[str, typing.Callable[[], dict]] = {
          "force_curve": PNEUMATIC, "friction": 0.3, "damping": 5.0e4}),
     "joint:hinge": lambda: _joint({"type": "hinge", "axis": [0, 0, 1], "stiffness": 1e9,
                                    "damping": 1e8}),
-    "joint:prismatic": lambda: _joint({"type": "prismatic", "axis": [0, 0, 1], "stiffness": 1e6}),
+    "joint:prismatic": lambda: _joint({"type": "prismatic", "axis": [1, 0, 0], "stiffness": 1e6}),
     "joint:fixed": lambda: _joint({"type": "fixed"}),
     "joint:ball": lambda: _joint({"type": "ball"}),
     "radiation:convolution": lambda: _radiation("convolution"),
     "radiation:state_space": lambda: _radiation("state_space"),
     "waves:regular": lambda: _waves({"type": "regular", "amplitude": 1.0, "frequency": 0.6}),
-    "waves:jonswap": lambda: _waves({"type": "jonswap", "hs": 2.5, "tp": 8.0, "seed": 1}),
-    "waves:pierson_moskowitz": lambda: _waves({"type": "pierson_moskowitz", "hs": 2.5, "tp": 8.0,
+    "waves:jonswap": lambda: _waves({"type": "jonswap", "hs": 2.5, "tp": 10.0, "seed": 1}),
+    "waves:pierson_moskowitz": lambda: _waves({"type": "pierson_moskowitz", "hs": 2.5, "tp": 10.0,
                                                "seed": 1}),
     "damping:quadratic": _quadratic_damping,
 }
@@ -167,7 +168,8 @@ def test_compiled_engine_runs_kind(kind):
     reference = simulate(build_model(copy.deepcopy(data)), engine="reference")
     assert fast.attrs["engine"] == "compiled" and reference.attrs["engine"] == "reference"
     produced, expected = _kind_output(fast, kind), _kind_output(reference, kind)
-    assert np.abs(expected).max() > 0.0, f"{kind}: the kernel produced nothing"
+    weight = float(data["bodies"][0]["mass"]) * 9.81
+    assert np.abs(expected).max() > 1e-3 * weight, f"{kind}: the kernel produced (almost) nothing"
     np.testing.assert_allclose(produced, expected, rtol=0, atol=1e-4 * np.abs(expected).max(),
                                err_msg=kind)
     scale = np.abs(reference.motion.values).max()
