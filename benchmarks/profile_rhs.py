@@ -27,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from flotilla.case.load import LoadedCase, validate_case_data  # noqa: E402
 from flotilla.dynamics import compiled as C  # noqa: E402
 from flotilla.dynamics import stepping  # noqa: E402
+from flotilla.dynamics.registry import HYDROSTATIC  # noqa: E402
 from flotilla.kinematics import StateLayout  # noqa: E402
 from flotilla.examples import EXAMPLES_DIRECTORY  # noqa: E402
 from flotilla.forces.damping import accumulate_damping  # noqa: E402
@@ -34,8 +35,8 @@ from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402
 from flotilla.forces.hydrostatic import accumulate_hydrostatic  # noqa: E402
 from flotilla.forces.springs import accumulate_springs  # noqa: E402
 from flotilla.model.compile import compile_case  # noqa: E402
-from flotilla.radiation.convolution import (append_history_kernel, history_cache_kernel,  # noqa: E402
-                                            memory_integral_cached, restart_far_field)
+from flotilla.radiation.convolution import (append_history_kernel, convolution_state,  # noqa: E402
+                                            history_cache_kernel, memory_integral_cached, restart_far_field)
 from flotilla.simulate import simulate  # noqa: E402
 
 
@@ -57,72 +58,70 @@ def build(name: str, radiation: str, duration: float):
 
 
 @njit
-def _loop_rhs(calls, y, m, history, count, user, dy, step_cache, cache, line_warm, line_error):
+def _loop_rhs(calls, y, m, s, dy):
     for i in range(calls):
-        C.rhs_kernel(1000.0 + 1e-4 * i, y, m, history, count, user, dy, step_cache, cache, line_warm, line_error)
+        C.rhs_kernel(1000.0 + 1e-4 * i, y, m, s, dy, True)
 
 
 @njit
 def _loop_kinematics(calls, y, m, position, rotation, velocity):
     for i in range(calls):
-        C._kinematics(m, y, position, rotation, velocity)
+        C._kinematics(m.n_bodies, y, position, rotation, velocity)
 
 
 @njit
-def _loop_sources(calls, m, position, rotation, velocity, history, count, step_cache, cache, forces, mu, tensions,
-                  line_warm, line_error, line_tension):
+def _loop_sources(calls, m, s, position, rotation, velocity, forces):
     for i in range(calls):
-        C._sources(m, 1000.0 + 1e-4 * i, position, rotation, velocity, history, count, step_cache, cache, forces,
-                   mu, tensions, line_warm, line_error, line_tension)
+        C._sources(m, s, 1000.0 + 1e-4 * i, position, rotation, velocity, True, forces)
 
 
 @njit
 def _loop_excitation(calls, m, out):
+    ex = m.forces.excitation
     for i in range(calls):
-        evaluate_grid(m.excitation_values, m.excitation_derivatives, m.excitation_time_step, 1000.0 + 1e-4 * i, out)
+        evaluate_grid(ex.values, ex.derivatives, ex.time_step, 1000.0 + 1e-4 * i, out)
 
 
 @njit
-def _loop_hydrostatic(calls, m, position, rotation, out):
+def _loop_hydrostatic(calls, m, s, position, rotation, velocity, out):
     for i in range(calls):
-        accumulate_hydrostatic(m.hs_stiffness, m.hs_static, m.hs_rest_height, position, rotation, out)
+        accumulate_hydrostatic(m.forces.hydrostatic, s.forces.hydrostatic, 0.0, position, rotation, velocity, out)
 
 
 @njit
-def _loop_springs(calls, m, position, rotation, out, tensions):
+def _loop_springs(calls, m, s, position, rotation, velocity, out):
     for i in range(calls):
-        accumulate_springs(m.spring_body_a, m.spring_local_a, m.spring_body_b, m.spring_local_b,
-                           m.spring_stiffness, m.spring_relaxation_length, m.spring_tension_only,
-                           position, rotation, out, tensions)
+        accumulate_springs(m.forces.springs, s.forces.springs, 0.0, position, rotation, velocity, out)
 
 
 @njit
-def _loop_damping(calls, m, velocity, out):
+def _loop_damping(calls, m, s, position, rotation, velocity, out):
     for i in range(calls):
-        accumulate_damping(m.damping_linear, m.damping_quadratic, velocity, out)
+        accumulate_damping(m.forces.damping, s.forces.damping, 0.0, position, rotation, velocity, out)
 
 
 @njit
-def _loop_convolution(calls, m, history, count, cache, velocity, mu):
+def _loop_convolution(calls, m, memory, cache, velocity, mu):
     nu = velocity.ravel()
     for i in range(calls):
-        memory_integral_cached(m.conv, history, count, 1000.0, 0.2, cache, 1000.0 + 1e-6 * i, nu, mu)
+        memory_integral_cached(m.radiation.convolution, memory, 1000.0, 0.2, cache, 1000.0 + 1e-6 * i, nu, mu)
 
 
 @njit
-def _loop_history_cache(calls, m, history, count, cache):
+def _loop_history_cache(calls, m, memory, cache):
     for i in range(calls):
-        history_cache_kernel(m.conv, history, count, 1000.0, 0.2, cache)
+        history_cache_kernel(m.radiation.convolution, memory, 1000.0, 0.2, cache)
 
 
 @njit
-def _loop_append(calls, m, history, count, y, f):
+def _loop_append(calls, m, memory, y, f):
     """Extend the history by one step of 0.2 s (4 samples) and the far blocks it completes."""
     b_count = m.n_bodies
     vel = slice(7 * b_count, 13 * b_count)
+    conv = m.radiation.convolution
     for i in range(calls):
-        t0 = (count[0] - 1) * m.conv.time_step
-        append_history_kernel(m.conv, history, count, t0, y[vel], f[vel], t0 + 0.2, y[vel], f[vel])
+        t0 = (memory.count[0] - 1) * conv.time_step
+        append_history_kernel(conv, memory, t0, y[vel], f[vel], t0 + 0.2, y[vel], f[vel])
 
 
 @njit
@@ -135,22 +134,20 @@ def _loop_project(calls, m, y, before):
 def _loop_state_space(calls, m, y, mu, dy):
     b_count = m.n_bodies
     for i in range(calls):
-        C._state_space_output(m.ss_output, m.ss_c, y, 13 * b_count, mu)
-        C._state_space_derivative(m.ss_diagonal, m.ss_partner, m.ss_coupling, m.ss_input, m.ss_gain, y, b_count, dy)
+        C._state_space_output(m.radiation.state_space, y, 13 * b_count, mu)
+        C._state_space_derivative(m.radiation.state_space, y, b_count, dy)
 
 
 @njit
-def _loop_accelerations(calls, m, position, rotation, velocity, applied, mu, acceleration, J, multipliers):
+def _loop_accelerations(calls, m, w, position, rotation, velocity, applied, mu):
     for i in range(calls):
-        C._accelerations(m, position, rotation, velocity, applied, mu, acceleration, J, multipliers)
+        C._accelerations(m, w, position, rotation, velocity, applied, mu)
 
 
 @njit
-def _loop_breakdown(calls, y, m, history, count, user, forces, tensions, line_warm, line_error, line_tension,
-                    reactions):
+def _loop_breakdown(calls, y, m, s, forces, tensions, line_tension, reactions):
     for i in range(calls):
-        C.breakdown_kernel(1000.0 + 1e-4 * i, y, m, history, count, user, forces, tensions, line_warm, line_error,
-                           line_tension, reactions)
+        C.breakdown_kernel(1000.0 + 1e-4 * i, y, m, s, forces, tensions, line_tension, reactions)
 
 
 def timed(label, calls, function, *args):
@@ -184,15 +181,14 @@ def main() -> None:
     q /= np.linalg.norm(q, axis=1)[:, None]
     history = rng.normal(scale=0.3, size=(C.history_capacity(model, 1.0, m), n))
     count = np.array([int(1000.0 / model.radiation.time_step) + 1], dtype=np.int64)
-    restart_far_field(m.conv, history, count)
-    user = np.zeros((b, 6))
+    conv = m.radiation.convolution
+    state = C.new_run_state(model, m, y, max_step=1.0)._replace(memory=convolution_state(conv, history, count))
+    restart_far_field(conv, state.memory)
+    state.step_cache[:] = (1.0 if m.radiation.has_convolution else 0.0, 1000.0, 0.2)
+    cache = state.history_cache
     dy = np.zeros_like(y)
-    step_cache = np.array([1.0 if m.has_convolution else 0.0, 1000.0, 0.2])
-    cache = np.zeros((4, n))
-    line_warm = model.catenaries.new_warm_start()
-    line_error = np.array([-1, 0], dtype=np.int64)
     position, rotation, velocity = np.empty((b, 3)), np.empty((b, 3, 3)), np.empty((b, 6))
-    C._kinematics(m, y, position, rotation, velocity)
+    C._kinematics(b, y, position, rotation, velocity)
     forces = np.zeros((b, 6, C.N_SOURCES))
     mu = np.zeros(n)
     tensions = np.zeros(model.springs.count)
@@ -200,33 +196,32 @@ def main() -> None:
     rows = m.joints.offsets[-1]
     calls = args.calls
     print(f"{args.case}, {args.radiation}: {b} bodies, {layout.n_extra} radiation states, "
-          f"{m.conv.rows.shape[0]} convolved entries ({m.conv.near.shape[1] - 2} near lags, far blocks of "
-          f"{list(m.conv.level_block)} x {list(m.conv.level_parts)}), {rows} joint rows")
+          f"{conv.rows.shape[0]} convolved entries ({conv.near.shape[1] - 2} near lags, far blocks of "
+          f"{list(conv.level_block)} x {list(conv.level_parts)}), {rows} joint rows")
     print("| piece | us per call |\n|---|---|")
-    total = timed("rhs_kernel (whole)", calls, _loop_rhs, y, m, history, count, user, dy, step_cache, cache,
-                  line_warm, line_error)
+    total = timed("rhs_kernel (whole)", calls, _loop_rhs, y, m, state, dy)
     timed("  _kinematics", calls, _loop_kinematics, y, m, position, rotation, velocity)
-    timed("  _sources (all but state space)", calls, _loop_sources, m, position, rotation, velocity, history,
-          count, step_cache, cache, forces, mu, tensions, line_warm, line_error, line_tension)
+    timed("  _sources (all but state space)", calls, _loop_sources, m, state, position, rotation, velocity, forces)
     timed("    evaluate_grid (excitation)", calls, _loop_excitation, m, np.empty(n))
-    timed("    accumulate_hydrostatic", calls, _loop_hydrostatic, m, position, rotation, forces[:, :, 0].copy())
-    timed("    accumulate_springs", calls, _loop_springs, m, position, rotation, np.zeros((b, 6)), tensions)
-    timed("    accumulate_damping", calls, _loop_damping, m, velocity, np.zeros((b, 6)))
-    if m.has_convolution:
-        timed("    memory_integral_cached (per stage)", calls, _loop_convolution, m, history, count, cache,
+    timed("    accumulate_hydrostatic", calls, _loop_hydrostatic, m, state, position, rotation, velocity,
+          forces[:, :, HYDROSTATIC].copy())
+    timed("    accumulate_springs", calls, _loop_springs, m, state, position, rotation, velocity, np.zeros((b, 6)))
+    timed("    accumulate_damping", calls, _loop_damping, m, state, position, rotation, velocity, np.zeros((b, 6)))
+    if m.radiation.has_convolution:
+        timed("    memory_integral_cached (per stage)", calls, _loop_convolution, m, state.memory, cache,
               velocity, mu)
-        timed("  history_cache_kernel (per step)", max(1, calls // 10), _loop_history_cache, m, history, count,
+        timed("  history_cache_kernel (per step)", max(1, calls // 10), _loop_history_cache, m, state.memory,
               cache)
     timed("  state-space output and derivative", calls, _loop_state_space, m, y, mu, dy)
-    timed("  _accelerations", calls, _loop_accelerations, m, position, rotation, velocity, np.ones(n) * 1e5, mu,
-          np.empty(n), np.empty((rows, n)), np.empty(rows))
-    timed("breakdown_kernel (per output)", max(1, calls // 10), _loop_breakdown, y, m, history, count, user,
-          forces, tensions, line_warm, line_error, line_tension, np.zeros((model.joints.count, 6)))
-    if m.has_convolution:
+    timed("  _accelerations", calls, _loop_accelerations, m, state, position, rotation, velocity,
+          np.ones(n) * 1e5, mu)
+    timed("breakdown_kernel (per output)", max(1, calls // 10), _loop_breakdown, y, m, state, forces, tensions,
+          line_tension, np.zeros((model.joints.count, 6)))
+    if m.radiation.has_convolution:
         grown = np.zeros((C.history_capacity(model, 1.0, m) + 40 * calls, n))
         grown[:history.shape[0]] = history
         timed("append_history_kernel + far blocks (per 0.2 s step)", max(1, calls // 10), _loop_append, m,
-              grown, count.copy(), y, dy)
+              convolution_state(conv, grown, count.copy()), y, dy)
     if rows:
         timed("project_model (per accepted step)", max(1, calls // 10), _loop_project, m, y.copy(), np.zeros(2))
     short = build(args.case, args.radiation, args.duration)

@@ -23,6 +23,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 DOF_NAMES: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 """Degree-of-freedom names in Flotilla's order."""
@@ -64,21 +65,36 @@ def rotation_matrix_from_euler(roll: float, pitch: float, yaw: float) -> np.ndar
     ])
 
 
-def euler_from_rotation_matrix(S: np.ndarray) -> np.ndarray:
-    """Euler angles (roll, pitch, yaw) [rad] of a rotation matrix, inverse of eq. 8.
+GIMBAL_LOCK = 1.0 - 1e-12
+"""``|S[2, 0]|`` above this is pitch = +-pi/2 (gimbal lock): roll is set to zero."""
 
-    Works on a single (3, 3) matrix or a stack (..., 3, 3). Pitch is in [-pi/2, pi/2], roll and
-    yaw in (-pi, pi]. At pitch = +-pi/2 (gimbal lock) roll is set to zero.
-    """
+
+@njit(cache=True)
+def euler_angles(S):
+    """Euler angles ``(roll, pitch, yaw)`` [rad] of one rotation matrix S (3, 3), inverse of
+    eq. 8: pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi]; at gimbal lock
+    (:data:`GIMBAL_LOCK`) roll is zero. The one source of this formula: compiled (callable
+    from the kernels, which allocate nothing) and used by :func:`euler_from_rotation_matrix`."""
+    pitch = np.arcsin(min(1.0, max(-1.0, -S[2, 0])))
+    if abs(S[2, 0]) > GIMBAL_LOCK:
+        return 0.0, pitch, np.arctan2(-S[0, 1], S[1, 1])
+    return np.arctan2(S[2, 1], S[2, 2]), pitch, np.arctan2(S[1, 0], S[0, 0])
+
+
+@njit(cache=True)
+def _euler_stack(S, out):
+    for k in range(S.shape[0]):
+        out[k, 0], out[k, 1], out[k, 2] = euler_angles(S[k])
+
+
+def euler_from_rotation_matrix(S: np.ndarray) -> np.ndarray:
+    """Euler angles (roll, pitch, yaw) [rad] of a rotation matrix, inverse of eq. 8
+    (:func:`euler_angles`). Works on a single (3, 3) matrix or a stack (..., 3, 3)."""
     S = np.asarray(S, dtype=float)
-    pitch = np.arcsin(np.clip(-S[..., 2, 0], -1.0, 1.0))
-    roll = np.arctan2(S[..., 2, 1], S[..., 2, 2])
-    yaw = np.arctan2(S[..., 1, 0], S[..., 0, 0])
-    lock = np.abs(S[..., 2, 0]) > 1.0 - 1e-12
-    if np.any(lock):
-        roll = np.where(lock, 0.0, roll)
-        yaw = np.where(lock, np.arctan2(-S[..., 0, 1], S[..., 1, 1]), yaw)
-    return np.stack([roll, pitch, yaw], axis=-1)
+    flat = np.ascontiguousarray(S.reshape(-1, 3, 3))
+    out = np.empty((flat.shape[0], 3))
+    _euler_stack(flat, out)
+    return out.reshape(S.shape[:-2] + (3,))
 
 
 def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ stiffness and damping; and the compiled projection (dynamics.compiled.project_ke
 import numpy as np
 import pytest
 
-from flotilla.constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_motion_kernel,
+from flotilla.constraints.joint_kernels import (accumulate_joint_actuators, joint_arrays, joint_motion_kernel, new_state,
                                                 joint_reactions, joint_terms, split_norms_kernel)
 from flotilla.constraints.joints import (BALL, FIXED, HINGE, PRISMATIC, JointModel, constraint_terms, frame_of_axis,
                                          joint_actuator_force, joint_motion, project_state, reaction_on_second_body,
@@ -67,13 +67,14 @@ def _close(compiled, reference):
 def test_kernels_match_numpy_reference(joints):
     rng = np.random.default_rng(7)
     jt = joint_arrays(joints)
+    work = new_state(joints)
     n_bodies = int(max(joints.body_b.max(), joints.body_a.max())) + 1
     m = joints.n_rows
     for _ in range(10):
         _, _, kin = _random_kinematics(rng, n_bodies)
         J_ref, Q_ref, phi_ref = constraint_terms(joints, kin)
         J, Q, phi = np.full((m, 6 * n_bodies), np.nan), np.empty(m), np.empty(m)
-        joint_terms(jt, kin.position, kin.rotation, kin.velocity, J, Q, phi)
+        joint_terms(jt, work, kin.position, kin.rotation, kin.velocity, J, Q, phi)
         _close(J, J_ref)
         _close(Q, Q_ref)
         _close(phi, phi_ref)
@@ -81,16 +82,16 @@ def test_kernels_match_numpy_reference(joints):
         split_norms_kernel(jt, phi, norms)
         _close(norms, np.array(split_norms(joints, phi_ref)))
         value, rate = np.empty(joints.count), np.empty(joints.count)
-        joint_motion_kernel(jt, kin.position, kin.rotation, kin.velocity, value, rate)
+        joint_motion_kernel(jt, work, kin.position, kin.rotation, kin.velocity, value, rate)
         value_ref, rate_ref = joint_motion(joints, kin)
         _close(value, value_ref)
         _close(rate, rate_ref)
         force = np.zeros((n_bodies, 6))
-        accumulate_joint_actuators(jt, kin.position, kin.rotation, kin.velocity, force)
+        accumulate_joint_actuators(jt, work, kin.position, kin.rotation, kin.velocity, force)
         _close(force, joint_actuator_force(joints, kin))
         lam = rng.normal(size=m) * 1e6
         reaction = np.empty((joints.count, 6))
-        joint_reactions(jt, kin.rotation, J, lam, reaction)
+        joint_reactions(jt, work, kin.rotation, J, lam, reaction)
         _close(reaction, reaction_on_second_body(joints, kin, lam))
     assert np.any(force != 0.0) == bool(np.isin(joints.kind, [HINGE, PRISMATIC]).any())
 

@@ -8,9 +8,9 @@ interpolates a synthesised grid; see tests/forces/test_excitation_grid.py)."""
 import numpy as np
 import pytest
 
-from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, history_capacity, pack_model, rhs_kernel
-from flotilla.dynamics.equations import EquationsOfMotion
-from flotilla.radiation.convolution import restart_far_field
+from flotilla.dynamics.compiled import breakdown_kernel, history_capacity, new_run_state, pack_model, rhs_kernel
+from flotilla.dynamics.equations import EquationsOfMotion, initial_state
+from flotilla.radiation.convolution import convolution_state, restart_far_field
 
 from support.cases import build_model, random_state
 
@@ -57,7 +57,6 @@ def _history(model, rng, equations, arrays):
     history = np.zeros((history_capacity(model, 0.2, arrays), n))
     history[:steps + 1] = samples
     count = np.array([steps + 1], dtype=np.int64)
-    restart_far_field(arrays.conv, history, count)
     return history, count, steps * memory.dt
 
 
@@ -66,21 +65,22 @@ def test_rhs_matches_reference(model):
     equations = EquationsOfMotion(model, max_step=0.2)
     arrays = pack_model(model, kernel_threshold=0.0)
     history, count, t_last = _history(model, rng, equations, arrays)
-    user = np.zeros((model.n_bodies, 6))
+    conv = arrays.radiation.convolution
+    run = new_run_state(model, arrays, initial_state(model)[0], max_step=0.2)._replace(
+        memory=convolution_state(conv, history, count))
+    restart_far_field(conv, run.memory)
     for trial in range(20):
         y = random_state(model, rng)
         t = t_last + rng.uniform(0.0, 0.15)
         reference = equations(t, y)
         compiled = np.empty_like(y)
-        rhs_kernel(t, y, arrays, history, count, user, compiled, NO_CACHE, np.zeros((4, model.n_dofs)),
-                   np.zeros((0, 2)), np.array([-1, 0]))
+        rhs_kernel(t, y, arrays, run, compiled, False)
         scale = np.abs(reference).max()
         np.testing.assert_allclose(compiled, reference, rtol=0, atol=1e-12 * scale)
         forces_ref, tensions_ref = equations.force_breakdown(t, y)
         forces = np.empty_like(forces_ref)
         tensions = np.empty_like(tensions_ref)
-        breakdown_kernel(t, y, arrays, history, count, user, forces, tensions, np.zeros((0, 2)),
-                         np.array([-1, 0]), np.zeros((0, 2)), np.zeros((0, 6)))
+        breakdown_kernel(t, y, arrays, run, forces, tensions, np.zeros((0, 2)), np.zeros((0, 6)))
         for s in range(forces.shape[-1]):
             np.testing.assert_allclose(forces[..., s], forces_ref[..., s], rtol=0,
                                        atol=1e-12 * np.abs(forces_ref).max())
@@ -126,13 +126,14 @@ def test_step_history_cache_matches_direct_convolution(model):
     freqs, phases = rng.uniform(0.3, 1.2, size=(8, n)), rng.uniform(0, 2 * np.pi, size=(8, n))
     history = np.sin(times[:, None, None] * freqs[None] + phases[None]).sum(axis=1)
     count = np.array([len(times)], dtype=np.int64)
-    restart_far_field(conv, history, count)
+    memory = convolution_state(conv, history, count)
+    restart_far_field(conv, memory)
     t0, h = times[-1] + 0.013, 0.2
     cache = np.zeros((4, n))
-    history_cache_kernel(conv, history, count, t0, h, cache)
+    history_cache_kernel(conv, memory, t0, h, cache)
     direct, cached = np.zeros(n), np.zeros(n)
     for s in (0.0, 0.1, 0.2, 0.3, 0.5, 0.8, 0.9, 1.0):
         velocity = rng.normal(size=n)
-        memory_integral_kernel(conv, history, count, t0 + s * h, velocity, direct)
-        memory_integral_cached(conv, history, count, t0, h, cache, t0 + s * h, velocity, cached)
+        memory_integral_kernel(conv, memory, t0 + s * h, velocity, direct)
+        memory_integral_cached(conv, memory, t0, h, cache, t0 + s * h, velocity, cached)
         np.testing.assert_allclose(cached, direct, rtol=0, atol=5e-3 * np.abs(direct).max())

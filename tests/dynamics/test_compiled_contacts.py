@@ -7,9 +7,10 @@ are compared the same way."""
 import numpy as np
 import pytest
 
-from flotilla.dynamics.compiled import NO_CACHE, pack_model, rhs_kernel
+from flotilla.dynamics.compiled import new_run_state, pack_model, rhs_kernel
 from flotilla.dynamics.contacts import contact_event_kernel, event_active, event_is_active, event_values
-from flotilla.dynamics.equations import EquationsOfMotion
+from flotilla.dynamics.equations import EquationsOfMotion, initial_state
+from flotilla.radiation.convolution import convolution_state
 
 from support.cases import build_model
 
@@ -65,27 +66,32 @@ def test_rhs_and_events_match_reference(model, broken):
     rng = np.random.default_rng(4)
     equations = EquationsOfMotion(model)
     arrays = pack_model(model)
+    run = new_run_state(model, arrays, initial_state(model)[0], max_step=1.0)
+    run = run._replace(memory=convolution_state(arrays.radiation.convolution, np.zeros((1, model.n_dofs)),
+                                                np.array([1])))
+    broken_flags = run.forces.hawsers.broken
     for line in broken:
         equations.broken[line] = True
-        arrays.contacts.broken[line] = True
-    user = np.zeros((model.n_bodies, 6))
+        broken_flags[line] = True
     in_contact = taut = 0
     for _ in range(40):
         y = _random_state(model, rng)
         reference = equations(1.0, y)
         compiled = np.empty_like(y)
-        rhs_kernel(1.0, y, arrays, np.zeros((1, model.n_dofs)), np.array([1]), user, compiled, NO_CACHE,
-                   np.zeros((4, model.n_dofs)), np.zeros((0, 2)), np.array([-1, 0]))
+        rhs_kernel(1.0, y, arrays, run, compiled, False)
         np.testing.assert_allclose(compiled, reference, rtol=0, atol=1e-12 * np.abs(reference).max())
         kinematics = equations.layout.kinematics(y)
         g_ref = event_values(model, kinematics, equations.broken)
         g = np.empty_like(g_ref)
-        contact_event_kernel(arrays.contacts, kinematics.position, kinematics.rotation, kinematics.velocity, g)
+        contact_event_kernel(arrays.forces.hawsers, arrays.forces.fenders, broken_flags, kinematics.position,
+                             kinematics.rotation, kinematics.velocity, g)
         np.testing.assert_allclose(g, g_ref, rtol=0, atol=1e-12 * np.abs(g_ref).max())
         in_contact += int(np.sum(g_ref[:3] < 0))
         taut += int(np.sum(g_ref[3:6] > 0))
     active = event_active(model, equations.broken)
-    assert [event_is_active(arrays.contacts, i) for i in range(active.size)] == active.tolist()
+    breaking_load = arrays.forces.hawsers.breaking_load
+    assert [event_is_active(model.fenders.count, breaking_load, broken_flags, i)
+            for i in range(active.size)] == active.tolist()
     assert in_contact > 10 and taut > 10          # the random states exercise contact and tension
 
 

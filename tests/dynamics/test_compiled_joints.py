@@ -11,8 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from flotilla.dynamics.compiled import NO_CACHE, breakdown_kernel, pack_model, rhs_kernel
-from flotilla.dynamics.equations import EquationsOfMotion
+from flotilla.dynamics.compiled import breakdown_kernel, new_run_state, pack_model, rhs_kernel
+from flotilla.dynamics.equations import EquationsOfMotion, initial_state
+from flotilla.dynamics.registry import CONNECTIONS
+from flotilla.radiation.convolution import convolution_state
 from flotilla.examples import example_path
 
 from support.cases import build_model, random_state
@@ -56,25 +58,24 @@ def test_rhs_and_breakdown_match_reference(name):
     arrays = pack_model(model, kernel_threshold=0.0)
     history = equations.memory.history.copy()
     count = np.array([equations.memory.count], dtype=np.int64)
-    user = np.zeros((model.n_bodies, 6))
+    run = new_run_state(model, arrays, initial_state(model)[0], max_step=0.2)
+    run = run._replace(memory=convolution_state(arrays.radiation.convolution, history, count))
     connections = 0.0
     for _ in range(5):
         y = random_state(model, rng)
         reference = equations(0.0, y)
         compiled = np.empty_like(y)
-        rhs_kernel(0.0, y, arrays, history, count, user, compiled, NO_CACHE, np.zeros((4, model.n_dofs)),
-                   np.zeros((0, 2)), np.array([-1, 0]))
+        rhs_kernel(0.0, y, arrays, run, compiled, False)
         np.testing.assert_allclose(compiled, reference, rtol=0, atol=1e-12 * np.abs(reference).max())
         forces_ref, tensions_ref, reactions_ref = equations.force_breakdown(0.0, y, reactions=True)
         forces, tensions = np.empty_like(forces_ref), np.empty_like(tensions_ref)
         reactions = np.empty_like(reactions_ref)
-        breakdown_kernel(0.0, y, arrays, history, count, user, forces, tensions, np.zeros((0, 2)),
-                         np.array([-1, 0]), np.zeros((0, 2)), reactions)
+        breakdown_kernel(0.0, y, arrays, run, forces, tensions, np.zeros((0, 2)), reactions)
         for s in range(forces.shape[-1]):
             np.testing.assert_allclose(forces[..., s], forces_ref[..., s], rtol=0,
                                        atol=1e-12 * np.abs(forces_ref).max())
         np.testing.assert_allclose(reactions, reactions_ref, rtol=0, atol=1e-12 * np.abs(reactions_ref).max())
-        connections = max(connections, np.abs(forces_ref[..., 3]).max())
+        connections = max(connections, np.abs(forces_ref[..., CONNECTIONS]).max())
     assert np.abs(reactions_ref).max() > 1e5 and connections > 0.0
 
 

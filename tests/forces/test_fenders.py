@@ -12,7 +12,8 @@ from scipy.spatial.transform import Rotation
 from flotilla.conventions import quaternion_to_matrix, rotation_matrix_from_euler
 from flotilla.kinematics import Kinematics
 from flotilla.forces.fenders import (accumulate_fenders, fender_event_values, fender_events, fender_forces,
-                                     fender_model, kernel_arguments)
+                                     fender_model, pack)
+from flotilla.forces.fenders import FenderState
 from flotilla.forces.tables import Curve, curve_value
 
 CONE = Curve.table([0.0, 10.0, 30.0, 50.0, 60.0, 70.0], [0.0, 4e5, 9e5, 1.0e6, 1.3e6, 2.5e6])   # % -> N
@@ -141,7 +142,7 @@ def test_kernel_matches_reference_on_random_states():
     # same formulas, different operation order: rounding only, 1e-12 of the largest force
     model = _ship_to_ship()
     rng = np.random.default_rng(11)
-    args = kernel_arguments(model)
+    arrays = pack(model)
     contacts = 0
     for trial in range(40):
         kin = _random_kinematics(rng)
@@ -150,13 +151,14 @@ def test_kernel_matches_reference_on_random_states():
         out = start.copy()
         fn = np.full(model.count, np.nan)
         d = np.full(model.count, np.nan)
-        accumulate_fenders(*args, kin.position, kin.rotation, kin.velocity, out, fn, d, np.zeros((5, 3)))
+        accumulate_fenders(arrays, FenderState(fn, d, np.zeros((5, 3))), 0.0, kin.position, kin.rotation,
+                           kin.velocity, out)
         scale = max(np.abs(expected).max(), 1.0)
         np.testing.assert_allclose(out - start, expected, rtol=1e-12, atol=1e-12 * scale)
         np.testing.assert_allclose(fn, expected_fn, rtol=1e-12, atol=1e-12 * max(expected_fn.max(), 1.0))
         np.testing.assert_allclose(d, expected_d, rtol=1e-12, atol=1e-14)
         events = np.full(model.count, np.nan)
-        fender_event_values(*args[:6], kin.position, kin.rotation, events)
+        fender_event_values(arrays, kin.position, kin.rotation, events)
         np.testing.assert_allclose(events, fender_events(model, kin), rtol=1e-12, atol=1e-13)
         contacts += int((expected_fn > 0).sum())
     assert 20 < contacts < 150                           # contact and separation both exercised

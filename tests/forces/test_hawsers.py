@@ -11,7 +11,8 @@ import pytest
 from flotilla.conventions import quaternion_to_matrix, rotation_matrix_from_euler
 from flotilla.kinematics import Kinematics
 from flotilla.forces.hawsers import (accumulate_hawsers, hawser_event_values, hawser_events, hawser_force,
-                                     hawser_model, hawser_tensions, kernel_arguments)
+                                     hawser_model, hawser_tensions, pack)
+from flotilla.forces.hawsers import HawserState
 from flotilla.forces.tables import (Curve, check_polynomial, check_table, curve_value, evaluate_curve,
                                     evaluate_packed, invert_curve, pack_curves)
 
@@ -247,7 +248,7 @@ def test_kernel_matches_reference_on_random_states():
     rng = np.random.default_rng(2024)
     base = np.array([[0.0, 0.0, 0.0], [30.0, 5.0, 0.0]])
     taut = slack = 0
-    args = kernel_arguments(model)
+    arrays = pack(model)
     for trial in range(40):
         kin = _random_kinematics(rng, base)
         broken = rng.random(model.count) < 0.15
@@ -256,12 +257,13 @@ def test_kernel_matches_reference_on_random_states():
         start = rng.normal(size=(2, 6))                  # the kernel ADDS to out
         out = start.copy()
         tensions = np.full(model.count, np.nan)
-        accumulate_hawsers(*args, kin.position, kin.rotation, kin.velocity, broken, out, tensions, np.zeros((4, 3)))
+        accumulate_hawsers(arrays, HawserState(broken, tensions, np.zeros((4, 3))), 0.0, kin.position, kin.rotation,
+                           kin.velocity, out)
         scale = max(np.abs(expected).max(), 1.0)
         np.testing.assert_allclose(out - start, expected, rtol=1e-12, atol=1e-12 * scale)
         np.testing.assert_allclose(tensions, expected_t, rtol=1e-12, atol=1e-12 * max(expected_t.max(), 1.0))
         events = np.full((model.count, 2), np.nan)
-        hawser_event_values(*args, model.breaking_load, kin.position, kin.rotation, kin.velocity, broken, events)
+        hawser_event_values(arrays, kin.position, kin.rotation, kin.velocity, broken, events)
         np.testing.assert_allclose(events, hawser_events(model, kin, broken), rtol=1e-12, atol=1e-9)
         taut += int((expected_t > 0).sum())
         slack += int((expected_t == 0).sum())

@@ -16,6 +16,9 @@ from flotilla.lines.catenary_force import (
     CatenaryLine,
     CatenaryLineModel,
     accumulate_catenary,
+    new_state,
+    pack,
+    solve_lines,
     catenary_force,
     catenary_forces,
 )
@@ -140,11 +143,10 @@ def test_kernel_equals_reference():
         reference_warm = warm.copy()
         f, ft, fa = catenary_forces(model, kin, reference_warm)
         out = np.zeros((2, 6))
-        ft_k = np.zeros(model.count)
-        fa_k = np.zeros(model.count)
-        line, status = accumulate_catenary(*model.kernel_arguments(), kin.position, kin.rotation, out,
-                                           ft_k, fa_k, warm, np.zeros((2, 3)))
-        assert (line, status) == (-1, 0)
+        state = new_state(model)._replace(warm_start=warm)
+        accumulate_catenary(pack(model), state, 0.0, kin.position, kin.rotation, np.zeros((2, 6)), out)
+        assert tuple(state.error) == (-1, 0)
+        ft_k, fa_k = state.tension[:, 0], state.tension[:, 1]
         scale = np.abs(f).max()
         np.testing.assert_allclose(out, f, rtol=1e-12, atol=1e-12 * scale)
         np.testing.assert_allclose(ft_k, ft, rtol=1e-12)
@@ -218,17 +220,16 @@ def test_kernel_time_per_line():
     kin = _kinematics([[0.0, 0.0, 0.0]], [(0.0, 0.0, 0.0)])
     warm = model.new_warm_start()
     out = np.zeros((1, 6))
-    tension = np.zeros(model.count)
-    anchor = np.zeros(model.count)
-    arguments = model.kernel_arguments()
+    tension = np.zeros((model.count, 2))
+    arguments = pack(model)
     position = kin.position.copy()
     points = np.zeros((2, 3))
-    accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
+    solve_lines(arguments, position, kin.rotation, out, tension, warm, points)
     steps = 2000
     start = time.perf_counter()
     for step in range(steps):
         position[0, 0] = 5.0 * math.sin(2e-3 * step)          # a slow surge
-        accumulate_catenary(*arguments, position, kin.rotation, out, tension, anchor, warm, points)
+        solve_lines(arguments, position, kin.rotation, out, tension, warm, points)
     per_line = (time.perf_counter() - start) / steps / model.count * 1e6
-    print(f"accumulate_catenary: {per_line:.2f} us per line (warm start, called from Python)")
+    print(f"solve_lines: {per_line:.2f} us per line (warm start, called from Python)")
     assert per_line < 50.0

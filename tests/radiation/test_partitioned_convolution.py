@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from flotilla.radiation.convolution import (ConvolutionMemory, append_history_kernel, choose_partition,
-                                            convolution_arrays, history_rows, memory_integral_kernel,
+                                            convolution_arrays, convolution_state, history_rows,
+                                            memory_integral_kernel,
                                             restart_far_field)
 
 
@@ -39,6 +40,7 @@ def test_far_part_matches_direct_sum_along_a_run(block, ratio):
         assert len(conv.level_block) >= 3 and conv.level_block[1] == ratio * block
     history = np.zeros((history_rows(conv, K.shape[0], 0.2), n))
     count = np.zeros(1, dtype=np.int64)
+    memory = convolution_state(conv, history, count)
     velocity = lambda t: np.sin(np.outer(t, [0.5, 0.9, 1.3, 0.7]) + [0, 1, 2, 3]).ravel()  # noqa: E731
     accel = lambda t: (np.array([0.5, 0.9, 1.3, 0.7]) * np.cos(np.outer(t, [0.5, 0.9, 1.3, 0.7])  # noqa: E731
                                                               + [0, 1, 2, 3])).ravel()
@@ -46,7 +48,7 @@ def test_far_part_matches_direct_sum_along_a_run(block, ratio):
     reference.start(v0)
     history[0] = v0
     count[0] = 1
-    restart_far_field(conv, history, count)
+    restart_far_field(conv, memory)
     t, worst, scale = 0.0, 0.0, 0.0
     out = np.zeros(n)
     while t < 150.0:
@@ -54,12 +56,12 @@ def test_far_part_matches_direct_sum_along_a_run(block, ratio):
         for s in rng.uniform(0.0, 1.0, size=3):
             nu = rng.normal(size=n)
             expected = reference.integral(t + s * h, nu)
-            memory_integral_kernel(conv, history, count, t + s * h, nu, out)
+            memory_integral_kernel(conv, memory, t + s * h, nu, out)
             worst = max(worst, np.abs(out - expected).max())
             scale = max(scale, np.abs(expected).max())
         a, b = (v0, np.zeros(n)) if t == 0.0 else (velocity(t), accel(t))
         reference.append_step(t, a, b, t + h, velocity(t + h), accel(t + h))
-        append_history_kernel(conv, history, count, t, a, b, t + h, velocity(t + h), accel(t + h))
+        append_history_kernel(conv, memory, t, a, b, t + h, velocity(t + h), accel(t + h))
         t += h
     assert scale > 1.0
     assert worst < 1e-12 * scale
@@ -73,17 +75,18 @@ def test_restart_matches_the_running_far_part():
     conv = convolution_arrays(K, dt, threshold=0.0, first_block=16, ratio=2)
     history = np.zeros((history_rows(conv, K.shape[0], 0.4), n))
     count = np.zeros(1, dtype=np.int64)
+    memory = convolution_state(conv, history, count)
     history[0] = 0.0
     count[0] = 1
-    restart_far_field(conv, history, count)
+    restart_far_field(conv, memory)
     for j in range(1000):                           # steps of one sample, linear velocity in between
         v0, v1 = np.sin([0.3 * j * dt, 0.7 * j * dt]), np.sin([0.3 * (j + 1) * dt, 0.7 * (j + 1) * dt])
-        append_history_kernel(conv, history, count, j * dt, v0, (v1 - v0) / dt, (j + 1) * dt, v1, (v1 - v0) / dt)
+        append_history_kernel(conv, memory, j * dt, v0, (v1 - v0) / dt, (j + 1) * dt, v1, (v1 - v0) / dt)
     t = 1000 * dt + 0.037
     running, restarted = np.zeros(n), np.zeros(n)
-    memory_integral_kernel(conv, history, count, t, np.ones(n), running)
-    restart_far_field(conv, history, count)
-    memory_integral_kernel(conv, history, count, t, np.ones(n), restarted)
+    memory_integral_kernel(conv, memory, t, np.ones(n), running)
+    restart_far_field(conv, memory)
+    memory_integral_kernel(conv, memory, t, np.ones(n), restarted)
     np.testing.assert_allclose(restarted, running, rtol=0, atol=1e-13 * np.abs(running).max())
 
 

@@ -22,7 +22,7 @@ from flotilla.kinematics import Kinematics
 from flotilla.errors import FlotillaError, ModelError
 from flotilla.examples import EXAMPLES_DIRECTORY, example_path
 from flotilla.frequency.linear import LinearSystem, _rotation, mooring_stiffness
-from flotilla.statics import find_equilibrium
+from flotilla.statics import apply_start, find_equilibrium
 from support.cases import build_model, cuboid_case
 
 AGREEMENT = 1e-3          # m: two starts agree to 1 mm (and rotations to 1e-6 rad)
@@ -274,7 +274,7 @@ def test_start_from_equilibrium_stays_at_rest():
     from flotilla.simulate import simulate
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        model = build_model(start_from(asymmetric_springs()))
+        model = apply_start(build_model(start_from(asymmetric_springs())))
     assert model.equilibrium is not None
     np.testing.assert_allclose(model.initial_position, model.equilibrium.position)
     ds = simulate(model, engine="reference")
@@ -300,7 +300,7 @@ def test_hinged_raos_about_the_equilibrium():
     from flotilla.frequency.linear import rest_jacobian, static_multipliers
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        model = build_model(start_from(example("double_hinged")))
+        model = apply_start(build_model(start_from(example("double_hinged"))))
     eq = model.equilibrium
     ds = response_amplitude_operators(model, [0.628], [np.pi])
     rao = ds.rao.values[0, 0].ravel()

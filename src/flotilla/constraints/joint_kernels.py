@@ -18,8 +18,8 @@ kernel                        numpy reference (``joints.py``)
 The projection onto the joint manifold (``project_state``) needs the mass matrix and the state
 layout: its compiled form is :func:`flotilla.dynamics.compiled.project_kernel`, built from these.
 
-The kernels take the joints as one :data:`JointArrays` namedtuple (:func:`joint_arrays`), part
-of the compiled model (``ModelArrays.joints``).
+The kernels take the joints as one :data:`JointArrays` namedtuple (:func:`joint_arrays`) and
+their scratch as a :data:`JointState` (:func:`new_state`), part of the compiled model (``CompiledModel.joints``, ``dynamics.compiled``).
 """
 
 from __future__ import annotations
@@ -33,13 +33,16 @@ from .joints import HINGE, FIXED, BALL, PRISMATIC, JointModel
 
 JointArrays = namedtuple("JointArrays", [
     "kind", "body_a", "body_b", "local_a", "local_b", "frame_a", "frame_b", "stiffness", "damping",
-    "offsets", "translational", "alpha", "beta", "ends", "reaction",
+    "offsets", "translational", "alpha", "beta",
 ])
 """Flat arrays of the n joints (m constraint rows): ``kind``, ``body_a``, ``body_b`` (n,) int64
 (``body_a`` -1: the earth); ``local_a``, ``local_b`` (n, 3) [m]; ``frame_a``, ``frame_b``
 (n, 3, 3); ``stiffness``, ``damping`` (n,); ``offsets`` (n + 1,) first row of each joint;
 ``translational`` (m,) bool (rows in metres); ``alpha``, ``beta`` Baumgarte gains [1/s]
-(as :class:`~flotilla.constraints.joints.JointModel`); ``ends`` (14, 3) and ``reaction`` (6,)
+(as :class:`~flotilla.constraints.joints.JointModel`)."""
+
+JointState = namedtuple("JointState", ["ends", "reaction"])
+"""The joints' part of the run state (:func:`new_state`): ``ends`` (14, 3) and ``reaction`` (6,)
 scratch of the kernels (they allocate nothing: the right-hand side is compiled without
 reference counting, ``dynamics.compiled``)."""
 
@@ -56,8 +59,7 @@ def joint_arrays(joints: JointModel) -> JointArrays:
         stiffness=f8(joints.stiffness, (n,)), damping=f8(joints.damping, (n,)),
         offsets=i8(joints.row_offsets),
         translational=np.ascontiguousarray(joints.translational_rows, dtype=np.bool_),
-        alpha=float(joints.baumgarte_alpha), beta=float(joints.baumgarte_beta),
-        ends=np.zeros((14, 3)), reaction=np.zeros(6))
+        alpha=float(joints.baumgarte_alpha), beta=float(joints.baumgarte_beta))
 
 
 # -- 3-vectors as tuples (no allocation) --------------------------------------------------------
@@ -192,11 +194,11 @@ def _orientation_rows(e, a, b, i, J, Q, phi):
 
 
 @njit(cache=True)
-def joint_terms(jt, position, rotation, velocity, J, Q, phi):
+def joint_terms(jt, work, position, rotation, velocity, J, Q, phi):
     """Compiled :func:`~flotilla.constraints.joints.constraint_terms`: J (m, 6B), Q (m,) and
     phi (m,), overwritten. position (B, 3), rotation (B, 3, 3), velocity (B, 6)."""
     J[:] = 0.0
-    e = jt.ends
+    e = work.ends
     for j in range(jt.kind.shape[0]):
         _ends(jt, j, position, rotation, velocity, e)
         kind, a, b, i = jt.kind[j], jt.body_a[j], jt.body_b[j], jt.offsets[j]
@@ -242,20 +244,20 @@ def _free_coordinate(jt, j, e):
 
 
 @njit(cache=True)
-def joint_motion_kernel(jt, position, rotation, velocity, value, rate):
+def joint_motion_kernel(jt, work, position, rotation, velocity, value, rate):
     """Compiled :func:`~flotilla.constraints.joints.joint_motion`: value, rate (n,) [rad or m,
     rad/s or m/s] of each joint's free coordinate (0 for ball and fixed joints)."""
-    e = jt.ends
+    e = work.ends
     for j in range(jt.kind.shape[0]):
         _ends(jt, j, position, rotation, velocity, e)
         value[j], rate[j] = _free_coordinate(jt, j, e)
 
 
 @njit(cache=True)
-def accumulate_joint_actuators(jt, position, rotation, velocity, out):
+def accumulate_joint_actuators(jt, work, position, rotation, velocity, out):
     """Compiled :func:`~flotilla.constraints.joints.joint_actuator_force`: adds the joints'
     springs and dampers to out (B, 6) [N, N m] (about the CoGs, global axes)."""
-    e = jt.ends
+    e = work.ends
     for j in range(jt.kind.shape[0]):
         kind = jt.kind[j]
         if (jt.stiffness[j] == 0.0 and jt.damping[j] == 0.0) or (kind != HINGE and kind != PRISMATIC):
@@ -282,14 +284,27 @@ def accumulate_joint_actuators(jt, position, rotation, velocity, out):
                 out[a, 3 + k] -= moment_a[k]
 
 
+def new_state(joints: JointModel) -> JointState:
+    """A fresh :data:`JointState`."""
+    return JointState(ends=np.zeros((14, 3)), reaction=np.zeros(6))
+
+
 @njit(cache=True)
-def joint_reactions(jt, rotation, J, lam, out):
+def accumulate_joints(joints, state, t, position, rotation, velocity, out):
+    """:func:`accumulate_joint_actuators` with the force kinds' signature (``dynamics.registry``);
+    nothing without joints."""
+    if joints.kind.shape[0] > 0:
+        accumulate_joint_actuators(joints, state, position, rotation, velocity, out)
+
+
+@njit(cache=True)
+def joint_reactions(jt, work, rotation, J, lam, out):
     """Compiled :func:`~flotilla.constraints.joints.reaction_on_second_body`: out (n, 6) the
     constraint force of each joint on its body b, force [N] and moment about the joint point
     [N m], global axes, from J (m, 6B) and the multipliers lam (m,)."""
     for j in range(jt.kind.shape[0]):
         b = jt.body_b[j]
-        f = jt.reaction
+        f = work.reaction
         f[:] = 0.0
         for r in range(jt.offsets[j], jt.offsets[j + 1]):
             for k in range(6):

@@ -21,9 +21,10 @@ records the event, flips the side and, for a break, sets ``broken``. The recorde
 rate of the event function [m/s] (negative: approaching or slackening) for contact,
 separation, taut and slack, and the tension [N] for a break.
 
-The compiled engine keeps this state in :data:`ContactArrays` (``ModelArrays.contacts``): the
-model's arrays and, created fresh for each run by :func:`contact_arrays`, the mutable
-``broken``, ``sides``, ``pending``, ``rates`` and the event log (time, kind, object, value).
+The compiled engine keeps the sides, the events located at the end of the current step and the
+event log in the run state's :data:`EventState` (:func:`new_event_state`), the ``broken`` flags
+in the hawsers' part of it (``forces.hawsers.HawserState``); the hawsers' and fenders' arrays are
+in the compiled model (``forces.hawsers.HawserArrays``, ``forces.fenders.FenderArrays``).
 """
 
 from __future__ import annotations
@@ -44,48 +45,20 @@ CONTACT, SEPARATION, TAUT, SLACK, BREAK = range(5)
 EVENT_CAPACITY = 100_000
 """Events the compiled engine records at most (more are counted, not kept)."""
 
-_HAWSER = ("h_body_a", "h_local_a", "h_body_b", "h_local_b", "h_length", "h_scale", "h_kind", "h_x", "h_y",
-           "h_offset", "h_coefficients", "h_coefficient_offset", "h_damping")
-_FENDER = ("f_body_a", "f_local_a", "f_body_b", "f_local_b", "f_normal", "f_length", "f_scale", "f_kind", "f_x",
-           "f_y", "f_offset", "f_coefficients", "f_coefficient_offset", "f_damping", "f_friction",
-           "f_friction_velocity")
-ContactArrays = namedtuple("ContactArrays", _HAWSER + ("h_breaking_load",) + _FENDER + (
-    "broken", "sides", "pending", "rates", "log", "count", "h_tensions", "f_forces", "f_deflections", "scratch"))
-"""Hawser (``h_*``, :func:`~flotilla.forces.hawsers.kernel_arguments` order) and fender (``f_*``)
-arrays, then the run's state: ``broken`` (n_h,) bool, ``sides`` (m,) bool, ``pending`` (m,)
-bool (events located at the end of the current step), ``rates`` (m,) their recorded values,
-``log`` (EVENT_CAPACITY, 4) rows (time [s], kind, object index, value), ``count`` (2,) int64
-[events recorded, events dropped]; ``h_tensions`` (n_h,), ``f_forces``, ``f_deflections``
-(n_f,) and ``scratch`` (5, 3) work arrays of :func:`accumulate_contacts` (which allocates nothing: the right-hand side is
-compiled without reference counting, ``dynamics.compiled``)."""
+EventState = namedtuple("EventState", ["sides", "pending", "rates", "log", "count"])
+"""The events' part of the compiled run state (:func:`new_event_state`), m = n_f + 2 n_h entries:
+``sides`` (m,) bool (value > 0), ``pending`` (m,) bool (events located at the end of the current
+step), ``rates`` (m,) their recorded values, ``log`` (EVENT_CAPACITY, 4) rows (time [s], kind,
+object index, value), ``count`` (2,) int64 [events recorded, events dropped]."""
 
 
-def contact_arrays(model) -> ContactArrays:
-    """The :data:`ContactArrays` of a model, with a fresh run state: nothing broken, the sides
-    of the model's initial state (:func:`start_events` sets those of the run's actual start)."""
-    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
-    cast = lambda a: i8(a) if np.asarray(a).dtype.kind in "iu" else f8(a)  # noqa: E731
-    hawsers, fenders = model.hawsers, model.fenders
-    values = dict(zip(_HAWSER, map(cast, _hawsers.kernel_arguments(hawsers))))
-    values.update(zip(_FENDER, map(cast, _fenders.kernel_arguments(fenders))))
-    m = fenders.count + 2 * hawsers.count
-    from ..kinematics import StateLayout
-    layout = StateLayout(model.n_bodies, model.radiation.n_states)
-    contacts = ContactArrays(**values, h_breaking_load=f8(hawsers.breaking_load), broken=hawsers.no_breaks(),
-                             sides=np.zeros(m, dtype=np.bool_), pending=np.zeros(m, dtype=np.bool_),
-                             rates=np.zeros(m), log=np.zeros((EVENT_CAPACITY if m else 1, 4)),
-                             count=np.zeros(2, dtype=np.int64), h_tensions=np.zeros(hawsers.count),
-                             f_forces=np.zeros(fenders.count), f_deflections=np.zeros(fenders.count),
-                             scratch=np.zeros((5, 3)))
-    start_events(contacts, model, layout.kinematics(
-        layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)))
-    return contacts
-
-
-def start_events(contacts: ContactArrays, model, kinematics) -> None:
-    """Set the sides of the compiled run state to those of the start state ``kinematics``."""
-    contacts.sides[:] = event_values(model, kinematics, contacts.broken) > 0
+def new_event_state(model, kinematics, broken: np.ndarray) -> EventState:
+    """A fresh :data:`EventState`: no events, the sides of the start state ``kinematics`` (with
+    the lines ``broken``)."""
+    m = model.fenders.count + 2 * model.hawsers.count
+    return EventState(sides=event_values(model, kinematics, broken) > 0, pending=np.zeros(m, dtype=np.bool_),
+                      rates=np.zeros(m), log=np.zeros((EVENT_CAPACITY if m else 1, 4)),
+                      count=np.zeros(2, dtype=np.int64))
 
 
 # -- numpy reference ------------------------------------------------------------------------------
@@ -173,7 +146,7 @@ def contact_outputs(model, layout, y_out: np.ndarray, times: np.ndarray, log) ->
     break_time = np.full(model.hawsers.count, np.inf)
     for t, _, line, _ in breaks:
         break_time[int(line)] = min(break_time[int(line)], t)
-    c = contact_arrays(model)
+    hawsers, fenders = _hawsers.pack(model.hawsers), _fenders.pack(model.fenders)
     out = dict(hawser_tension=np.zeros((n_out, model.hawsers.count)),
                fender_force=np.zeros((n_out, model.fenders.count)),
                fender_deflection=np.zeros((n_out, model.fenders.count)))
@@ -181,65 +154,53 @@ def contact_outputs(model, layout, y_out: np.ndarray, times: np.ndarray, log) ->
         position = np.ascontiguousarray(y_out[:, layout.position].reshape(n_out, b, 3))
         rotation = np.ascontiguousarray(quaternion_to_matrix(y_out[:, layout.quaternion].reshape(n_out, b, 4)))
         velocity = np.ascontiguousarray(y_out[:, layout.velocity].reshape(n_out, b, 6))
-        contact_output_kernel(c, np.asarray(times, dtype=float), break_time, position, rotation, velocity,
-                              out["hawser_tension"], out["fender_force"], out["fender_deflection"])
+        contact_output_kernel(hawsers, fenders, np.asarray(times, dtype=float), break_time, position, rotation,
+                              velocity, out["hawser_tension"], out["fender_force"], out["fender_deflection"])
     return out
 
 
 # -- compiled ---------------------------------------------------------------------------------------
 @njit(cache=True)
-def accumulate_contacts(c, position, rotation, velocity, out):
-    """Compiled :func:`contact_force`, added to ``out`` (B, 6)."""
-    accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind, c.h_x,
-                       c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping, position,
-                       rotation, velocity, c.broken, out, c.h_tensions, c.scratch)
-    accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
-                       c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset, c.f_damping,
-                       c.f_friction, c.f_friction_velocity, position, rotation, velocity, out, c.f_forces,
-                       c.f_deflections, c.scratch)
-
-
-@njit(cache=True)
-def contact_event_kernel(c, position, rotation, velocity, g):
+def contact_event_kernel(hawsers, fenders, broken, position, rotation, velocity, g):
     """Compiled :func:`event_values` into ``g`` (m,)."""
-    n_f = c.f_length.shape[0]
-    n_h = c.h_length.shape[0]
-    fender_event_values(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, position,
-                        rotation, g[:n_f])
+    n_f = fenders.uncompressed_length.shape[0]
+    n_h = hawsers.unstretched_length.shape[0]
+    fender_event_values(fenders, position, rotation, g[:n_f])
     lines = np.empty((n_h, 2))
-    hawser_event_values(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind, c.h_x,
-                        c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping,
-                        c.h_breaking_load, position, rotation, velocity, c.broken, lines)
+    hawser_event_values(hawsers, position, rotation, velocity, broken, lines)
     for j in range(n_h):
         g[n_f + j] = lines[j, 0]
         g[n_f + n_h + j] = lines[j, 1]
 
 
 @njit(cache=True)
-def event_is_active(c, i):
-    """Compiled :func:`event_active` of entry ``i``."""
-    n_f = c.f_length.shape[0]
-    n_h = c.h_length.shape[0]
+def event_is_active(n_f, breaking_load, broken, i):
+    """Compiled :func:`event_active` of entry ``i`` (``n_f`` fenders; the hawsers' breaking
+    loads (n_h,) [N] and ``broken`` flags)."""
+    n_h = broken.shape[0]
     if i < n_f:
         return True
     j = (i - n_f) % n_h
-    if c.broken[j]:
+    if broken[j]:
         return False
-    return i < n_f + n_h or c.h_breaking_load[j] > 0.0
+    return i < n_f + n_h or breaking_load[j] > 0.0
 
 
 @njit(cache=True)
-def contact_output_kernel(c, times, break_time, position, rotation, velocity, tension, force, deflection):
+def contact_output_kernel(hawsers, fenders, times, break_time, position, rotation, velocity, tension, force,
+                          deflection):
     """:func:`contact_outputs` over the outputs (position (n_out, B, 3), rotation (n_out, B, 3, 3),
     velocity (n_out, B, 6)); a line is broken from ``break_time`` [s] on."""
     out = np.zeros((position.shape[1], 6))
+    n_h = hawsers.unstretched_length.shape[0]
+    n_f = fenders.uncompressed_length.shape[0]
+    broken = np.zeros(n_h, dtype=np.bool_)
+    scratch = np.zeros((5, 3))
     for k in range(times.shape[0]):
-        for j in range(c.broken.shape[0]):
-            c.broken[j] = times[k] >= break_time[j]
-        accumulate_hawsers(c.h_body_a, c.h_local_a, c.h_body_b, c.h_local_b, c.h_length, c.h_scale, c.h_kind,
-                           c.h_x, c.h_y, c.h_offset, c.h_coefficients, c.h_coefficient_offset, c.h_damping,
-                           position[k], rotation[k], velocity[k], c.broken, out, tension[k], c.scratch)
-        accumulate_fenders(c.f_body_a, c.f_local_a, c.f_body_b, c.f_local_b, c.f_normal, c.f_length, c.f_scale,
-                           c.f_kind, c.f_x, c.f_y, c.f_offset, c.f_coefficients, c.f_coefficient_offset,
-                           c.f_damping, c.f_friction, c.f_friction_velocity, position[k], rotation[k], velocity[k],
-                           out, force[k], deflection[k], c.scratch)
+        for j in range(n_h):
+            broken[j] = times[k] >= break_time[j]
+        hawser_state = _hawsers.HawserState(broken, tension[k], scratch[:4])
+        accumulate_hawsers(hawsers, hawser_state, times[k], position[k], rotation[k], velocity[k], out)
+        fender_state = _fenders.FenderState(force[k], deflection[k], scratch)
+        if n_f > 0:
+            accumulate_fenders(fenders, fender_state, times[k], position[k], rotation[k], velocity[k], out)

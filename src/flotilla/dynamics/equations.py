@@ -40,23 +40,16 @@ import warnings
 
 import numpy as np
 
-from ..forces.damping import damping_force
-from ..forces.excitation import excitation_force
-from ..forces.hydrostatic import hydrostatic_force
-from ..forces.springs import spring_force, spring_tensions
+from ..forces.springs import spring_tensions
 from ..forces.user import user_force
 from ..lines.catenary_force import catenary_forces
-from ..constraints.joints import (constraint_terms, joint_actuator_force, project_state,
-                                  reaction_on_second_body, split_norms)
-from ..model.model import Model
+from ..constraints.joints import constraint_terms, project_state, reaction_on_second_body, split_norms
+from ..inertia import mass_matrix, mass_matrix_and_inertia
 from ..radiation.convolution import ConvolutionMemory
-from .contacts import contact_force
+from .registry import FORCE_SOURCES, reference_forces
 from ..kinematics import Kinematics, StateLayout
 
 log = logging.getLogger(__name__)
-
-FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user")
-"""Names of the force contributions in ``force(time, body, dof, source)``."""
 
 
 def warn_initial_violation(violation: np.ndarray) -> None:
@@ -67,6 +60,24 @@ def warn_initial_violation(violation: np.ndarray) -> None:
                     "projected onto the joints (mass-weighted least change)", *violation)
 
 
+def initial_state(model) -> tuple[np.ndarray, np.ndarray]:
+    """The state vector a run of ``model`` starts from, for both engines: the model's initial
+    positions, quaternions and velocities (``kinematics.StateLayout``) and, with joints, the
+    quaternions normalised and the state projected onto the joints (as
+    :meth:`EquationsOfMotion.project`), with a warning when it violated them
+    (:func:`warn_initial_violation`). Returns (y0, violation (2,) [m, rad] before the
+    projection)."""
+    layout = StateLayout(model.n_bodies, model.radiation.n_states)
+    y0 = layout.pack(model.initial_position, model.initial_quaternion, model.initial_velocity)
+    violation = np.zeros(2)
+    if model.joints.count:
+        y0 = EquationsOfMotion.normalise(y0, layout)
+        y0, phi = project_state(model.joints, layout, y0, model.mass_matrix(layout.kinematics(y0).rotation))
+        violation = np.array(split_norms(model.joints, phi))
+        warn_initial_violation(violation)
+    return y0, violation
+
+
 class EquationsOfMotion:
     """Right-hand side ``y' = f(t, y)`` of a compiled model, with its radiation memory.
 
@@ -74,7 +85,7 @@ class EquationsOfMotion:
     :meth:`accept_step` after each accepted integrator step.
     """
 
-    def __init__(self, model: Model, max_step: float | None = None):
+    def __init__(self, model, max_step: float | None = None):
         self.model = model
         self.layout = StateLayout(model.n_bodies, model.radiation.n_states)
         self.line_warm_start = model.catenaries.new_warm_start()
@@ -128,12 +139,8 @@ class EquationsOfMotion:
             self._moordyn_folder.cleanup()
 
     def initial_state(self) -> np.ndarray:
-        m = self.model
-        y0 = self.layout.pack(m.initial_position, m.initial_quaternion, m.initial_velocity)
-        if self.has_joints:
-            y0 = self.project(y0)
-            warn_initial_violation(self.step_violation)
-            self.step_violation[:] = 0.0
+        """The run's first state (:func:`initial_state`), which also starts the radiation memory."""
+        y0, _ = initial_state(self.model)
         self.memory.start(y0[self._velocity])
         return y0
 
@@ -155,21 +162,11 @@ class EquationsOfMotion:
 
     # -- forces -------------------------------------------------------------------------------
     def applied_forces(self, t: float, kinematics: Kinematics) -> dict[str, np.ndarray]:
-        """Every force except the radiation terms, each (B, 6) [N, N m]."""
+        """Every force except the radiation terms, each (B, 6) [N, N m]: the registered kinds
+        (``dynamics.registry``) by source, MoorDyn's in the connections, the user force."""
         m = self.model
         b = m.n_bodies
-        forces = {
-            "hydrostatic": hydrostatic_force(m.hydrostatics, kinematics),
-            "excitation": excitation_force(m.excitation, t).reshape(b, 6),
-            "connections": spring_force(m.springs, kinematics),
-            "damping": damping_force(m.damping, kinematics),
-        }
-        if self.has_joints:
-            forces["connections"] = forces["connections"] + joint_actuator_force(m.joints, kinematics)
-        if m.catenaries.count:
-            forces["connections"] = forces["connections"] + self.line_forces(kinematics)[0]
-        if self.has_contacts:
-            forces["connections"] = forces["connections"] + contact_force(m, kinematics, self.broken)
+        forces = reference_forces(m, t, kinematics, self)
         if self.mooring is not None:
             forces["connections"] = forces["connections"] + self.mooring.force
         forces["user"] = (user_force(m.user_force, m.body_names, t, kinematics)
@@ -185,18 +182,13 @@ class EquationsOfMotion:
         if self.state_space is not None:
             mu = mu + self.state_space.output(y[self.layout.extra])
         omega = kinematics.velocity[:, 3:]
-        inertia_global = np.einsum("bij,bjk,blk->bil", kinematics.rotation, m.inertia, kinematics.rotation)
+        matrix, inertia_global = mass_matrix_and_inertia(m.mass, m.inertia, kinematics.rotation, self.added_mass)
         gyroscopic = np.zeros((m.n_bodies, 6))
         gyroscopic[:, 3:] = -np.cross(omega, np.einsum("bij,bj->bi", inertia_global, omega))
-        mass_matrix = self.added_mass.copy()
-        for body in range(m.n_bodies):
-            i = 6 * body
-            mass_matrix[i:i + 3, i:i + 3] += m.mass[body] * np.eye(3)
-            mass_matrix[i + 3:i + 6, i + 3:i + 6] += inertia_global[body]
         rhs = applied.ravel() + gyroscopic.ravel() - mu
         if self.has_joints:
-            return self._constrained(kinematics, nu, mass_matrix, rhs), mu, gyroscopic
-        return np.linalg.solve(mass_matrix, rhs), mu, gyroscopic
+            return self._constrained(kinematics, nu, matrix, rhs), mu, gyroscopic
+        return np.linalg.solve(matrix, rhs), mu, gyroscopic
 
     def _constrained(self, kinematics: Kinematics, nu: np.ndarray, mass_matrix: np.ndarray,
                      rhs: np.ndarray) -> np.ndarray:
@@ -215,15 +207,9 @@ class EquationsOfMotion:
         return solution[:n]
 
     def mass_matrix(self, kinematics: Kinematics) -> np.ndarray:
-        """``M_rb(S) + A_inf`` (6B, 6B) at the current orientations."""
+        """``M_rb(S) + A_inf`` (6B, 6B) at the current orientations (``flotilla.inertia``)."""
         m = self.model
-        M = self.added_mass.copy()
-        for body in range(m.n_bodies):
-            i = 6 * body
-            S = kinematics.rotation[body]
-            M[i:i + 3, i:i + 3] += m.mass[body] * np.eye(3)
-            M[i + 3:i + 6, i + 3:i + 6] += S @ m.inertia[body] @ S.T
-        return M
+        return mass_matrix(m.mass, m.inertia, kinematics.rotation, self.added_mass)
 
     def project(self, y: np.ndarray) -> np.ndarray:
         """Normalised quaternions and, with joints, the state moved onto the constraint manifold

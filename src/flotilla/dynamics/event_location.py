@@ -1,13 +1,15 @@
 """Event location in the compiled stepping loop (numba): the compiled form of
 :func:`flotilla.integrate.events.locate` and of ``ContactEvents.fire``
-(:mod:`flotilla.dynamics.contacts`), on the run state kept in ``ModelArrays.contacts``.
+(:mod:`flotilla.dynamics.contacts`), on the run state's ``events`` (``contacts.EventState``)
+and the hawsers' ``broken`` flags.
 
 :func:`locate_events` is called for every accepted step once ``f(t + h, y_new)`` is known and
-the last row of the stage matrix holds it; it returns the step's new end time, and when it cuts
-the step it overwrites ``y_new`` (the state at the event, projected), ``f_new`` (f there, before
+the last row of the stage matrix (``s.step.k``) holds it; it returns the step's new end time,
+and when it cuts the step it overwrites ``y_new`` (the state at the event, projected), ``f_new`` (f there, before
 the event) and ``raw_end`` (so that ``y_new - raw_end`` stays the uncut step's end correction of
 the continuous extension, which the outputs up to the event still use). :func:`fire_events`,
-called after those outputs, records and applies the pending events.
+called after those outputs, records and applies the pending events. The arrays named here
+are those of the run state's ``step`` (``stepping.StepWork``).
 """
 
 from __future__ import annotations
@@ -38,36 +40,44 @@ def dense_state(y, h, k, beta, theta, delta, out):
 
 
 @njit(cache=True)
-def _values(m, state, g):
+def _values(m, s, state, g):
+    """The event functions (m,) at the state vector ``state`` into g."""
     b_count = m.n_bodies
+    hawsers, fenders, broken = m.forces.hawsers, m.forces.fenders, s.forces.hawsers.broken
     position = np.empty((b_count, 3))
     rotation = np.empty((b_count, 3, 3))
     velocity = np.empty((b_count, 6))
-    _kinematics(m, state, position, rotation, velocity)
-    contact_event_kernel(m.contacts, position, rotation, velocity, g)
+    _kinematics(b_count, state, position, rotation, velocity)
+    contact_event_kernel(hawsers, fenders, broken, position, rotation, velocity, g)
 
 
 @njit(cache=True)
-def _values_at(m, y, h, k, beta, delta, theta, buffer, g):
-    dense_state(y, h, k, beta, theta, delta, buffer)
-    _values(m, buffer, g)
+def _values_at(m, s, h, beta, delta, theta, buffer, g):
+    """The event functions at theta of the step of length h from s.y on its continuous
+    extension (``buffer`` receives the state there)."""
+    dense_state(s.y, h, s.step.k, beta, theta, delta, buffer)
+    _values(m, s, buffer, g)
 
 
 @njit(cache=True)
-def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache, cache,
-                  line_warm, line_error, counters):
-    """The end time of the accepted step [t, t + h]: t + h, or the earliest event in it
-    (module docstring); marks the events there in ``m.contacts.pending`` with their values in
-    ``m.contacts.rates``."""
-    c = m.contacts
+def locate_events(m, s, t, h, beta):
+    """The end time of the accepted step [t, t + h] from s.y: t + h, or the earliest event in
+    it (module docstring); marks the events there in ``s.events.pending`` with their values in
+    ``s.events.rates``; beta the continuous extension's coefficients."""
+    c, hawsers, broken = s.events, m.forces.hawsers, s.forces.hawsers.broken
+    y, work = s.y, s.step
+    y_new, raw_end, f_new = work.y_new, work.raw_end, work.f_new
+    n_f = m.forces.fenders.uncompressed_length.shape[0]
+    n_h = hawsers.unstretched_length.shape[0]
+    breaking_load = hawsers.breaking_load
     n_e = c.sides.shape[0]
     if n_e == 0:
         return t + h
     g_end = np.empty(n_e)
-    _values(m, y_new, g_end)
+    _values(m, s, y_new, g_end)
     crossed = np.zeros(n_e, dtype=np.bool_)
     for i in range(n_e):
-        crossed[i] = event_is_active(c, i) and ((g_end[i] > 0.0) != c.sides[i])
+        crossed[i] = event_is_active(n_f, breaking_load, broken, i) and ((g_end[i] > 0.0) != c.sides[i])
     if not crossed.any():
         return t + h
     n = y.shape[0]
@@ -76,7 +86,7 @@ def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, us
         delta[i] = y_new[i] - raw_end[i]
     buffer = np.empty(n)
     g_start = np.empty(n_e)
-    _values(m, y, g_start)
+    _values(m, s, y, g_start)
     g = np.empty(n_e)
     tolerance = ROOT_TOLERANCE * max(1.0, abs(t)) / h
     roots = np.ones(n_e)
@@ -91,7 +101,7 @@ def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, us
             x = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
             if not (lo < x < hi):
                 x = 0.5 * (lo + hi)
-            _values_at(m, y, h, k, beta, delta, x, buffer, g)
+            _values_at(m, s, h, beta, delta, x, buffer, g)
             if (g[i] > 0.0) == (g_hi > 0.0):
                 hi, g_hi = x, g[i]
                 if side == 1:
@@ -112,16 +122,14 @@ def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, us
         d = RATE_STEP
     lo, hi = max(theta - d, 0.0), min(theta + d, 1.0)
     g_lo = np.empty(n_e)
-    _values_at(m, y, h, k, beta, delta, lo, buffer, g_lo)
-    _values_at(m, y, h, k, beta, delta, hi, buffer, g)
-    _values_at(m, y, h, k, beta, delta, theta, buffer, g_start)      # g_start: the values at the event
-    n_f = c.f_length.shape[0]
-    n_h = c.h_length.shape[0]
+    _values_at(m, s, h, beta, delta, lo, buffer, g_lo)
+    _values_at(m, s, h, beta, delta, hi, buffer, g)
+    _values_at(m, s, h, beta, delta, theta, buffer, g_start)      # g_start: the values at the event
     for i in range(n_e):
         if crossed[i] and roots[i] <= theta + tolerance:
             c.pending[i] = True
             if i >= n_f + n_h:
-                c.rates[i] = g_start[i] + c.h_breaking_load[i - n_f - n_h]
+                c.rates[i] = g_start[i] + breaking_load[i - n_f - n_h]
             else:
                 c.rates[i] = (g[i] - g_lo[i]) / ((hi - lo) * h)
     if theta >= 1.0 or theta <= tolerance:    # at the end, or at the very start (grazing): no cut
@@ -139,18 +147,18 @@ def locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, us
     for i in range(n):
         raw_end[i] = y_new[i] - delta[i]
     t_event = t + theta * h
-    rhs_kernel(t_event, y_new, m, history, count, user, f_new, step_cache, cache, line_warm, line_error)
-    counters[2] += 1
+    rhs_kernel(t_event, y_new, m, s, f_new, True)
+    s.counters[2] += 1
     return t_event
 
 
 @njit(cache=True)
-def fire_events(m, t, y, f, history, count, user, line_warm, line_error, counters):
+def fire_events(m, s, t, y, f):
     """Record and apply the pending events at (t, y); f(t, y) again after a break."""
-    c = m.contacts
-    n_f = c.f_length.shape[0]
-    n_h = c.h_length.shape[0]
-    broke = False
+    c, broken = s.events, s.forces.hawsers.broken
+    n_f = m.forces.fenders.uncompressed_length.shape[0]
+    n_h = m.forces.hawsers.unstretched_length.shape[0]
+    did_break = False
     for i in range(c.sides.shape[0]):
         if not c.pending[i]:
             continue
@@ -167,9 +175,8 @@ def fire_events(m, t, y, f, history, count, user, line_warm, line_error, counter
         c.sides[i] = not c.sides[i]
         c.pending[i] = False
         if kind == BREAK:
-            c.broken[obj] = True
-            broke = True
-    if broke:
-        rhs_kernel(t, y, m, history, count, user, f, np.zeros(3), np.zeros((4, 6 * m.n_bodies)), line_warm,
-                   line_error)
-        counters[2] += 1
+            broken[obj] = True
+            did_break = True
+    if did_break:
+        rhs_kernel(t, y, m, s, f, False)
+        s.counters[2] += 1

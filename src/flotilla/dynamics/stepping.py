@@ -2,13 +2,20 @@
 
 The same algorithm as the reference :func:`flotilla.integrate.integrate` (explicit Runge-Kutta
 with an embedded error estimate, the tableau's continuous extension for output, quaternion
-renormalisation and, with joints, the projection onto them after every accepted step) with the radiation history updated after each
-accepted step and the force breakdown recorded at each output time, all without a Python call
-per step. :func:`advance` runs until a stop time and returns a status, so the caller can show
-progress between chunks and turn a failure into a message.
+renormalisation and, with joints, the projection onto them after every accepted step) with the
+radiation history updated after each accepted step and the force breakdown recorded at each
+output time, all without a Python call per step. :func:`advance` runs until a stop time and
+returns a status (:data:`STATUS` gives each one's meaning), so the caller can show progress
+between chunks and turn a failure into a message.
+
+Records: the compiled model and the run state (``dynamics.compiled``), the method
+(:data:`Tableau`), the step control (:data:`StepOptions`), the outputs (:data:`Outputs`) and the
+loop's work arrays (:data:`StepWork`, part of the run state).
 """
 
 from __future__ import annotations
+
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -17,6 +24,7 @@ from ..integrate.runge_kutta import FACTOR_MAX, FACTOR_MIN, SAFETY
 from ..radiation.convolution import append_history_kernel, history_cache_kernel
 from .compiled import breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
 from .event_location import dense_state, fire_events, locate_events
+from .tilt import exceeds_tilt
 
 # status codes returned by advance
 RUNNING = 0          # reached the chunk's stop time
@@ -25,16 +33,47 @@ STEP_TOO_SMALL = -1
 NOT_FINITE = -2
 CAPSIZED = -3
 TOO_MANY_STEPS = -4
-LINE_FAILED = -5     # a catenary line could not be solved (line_error holds line and status)
+LINE_FAILED = -5     # a catenary line could not be solved (the catenary state's error holds line and status)
 
-MAX_TILT = np.radians(60.0)
+STATUS = {RUNNING: "running", FINISHED: "finished", STEP_TOO_SMALL: "step too small", NOT_FINITE: "not finite",
+          CAPSIZED: "capsized", TOO_MANY_STEPS: "too many steps", LINE_FAILED: "line failed"}
+"""Name of each status code (the engines' messages: ``engines.status``)."""
+
+Tableau = namedtuple("Tableau", ["A", "b", "e", "c", "beta", "exponent", "adaptive"])
+"""The Runge-Kutta method: A (s, s), b (s,), e (s,) = b - b_hat (zeros for a fixed-step
+method), c (s,), beta (M, s + 1) the continuous extension's coefficients, ``exponent`` of the
+step-size control, ``adaptive`` (False: fixed steps)."""
+
+StepOptions = namedtuple("StepOptions", ["rtol", "atol", "max_step", "min_step", "fixed_step", "t_end",
+                                         "max_steps"])
+"""Step control: tolerances rtol, atol, step limits max_step, min_step [s], fixed_step [s] (a
+fixed-step method), t_end [s] the end of the simulation, max_steps (accepted + rejected)."""
+
+Outputs = namedtuple("Outputs", ["times", "y", "forces", "tensions", "lines", "reactions"])
+"""The records at the output times (n_out,) [s]: y (n_out, n_y), forces (n_out, B, 6, N_SOURCES),
+tensions (n_out, n_springs), lines (n_out, n_lines, 2) [N] the catenary tensions, reactions
+(n_out, n_joints, 6) [N, N m]."""
+
+StepWork = namedtuple("StepWork", ["k", "y_stage", "y_new", "err", "f_new", "raw_end", "out_row", "end_delta",
+                                   "before"])
+"""Work arrays of :func:`advance`: k (s + 1, n_y) the stages (the last row f at the step's end),
+y_stage, y_new, err, f_new, raw_end (the step's end before it is normalised and projected),
+out_row, end_delta (n_y,), before (2,) [m, rad] the violation before a projection."""
+
+
+def new_step_work(n_stages: int, n: int) -> StepWork:
+    """A :data:`StepWork` for a method of ``n_stages`` stages and a state of size n."""
+    return StepWork(k=np.zeros((n_stages + 1, n)), y_stage=np.zeros(n), y_new=np.zeros(n), err=np.zeros(n),
+                    f_new=np.zeros(n), raw_end=np.zeros(n), out_row=np.zeros(n), end_delta=np.zeros(n),
+                    before=np.zeros(2))
 
 
 @njit(cache=True)
-def _check(m, y, bad_body):
-    """0 if the state is sound, else NOT_FINITE / CAPSIZED with the body in bad_body[0]."""
+def _check(m, s, y):
+    """0 if the state is sound, else NOT_FINITE / CAPSIZED with the body in ``s.bad_body[0]``
+    (the tilt of the watched bodies only: ``dynamics.tilt``)."""
     b_count = m.n_bodies
-    hs_active, rotations = m.hs_active, m.work.rotation      # fields of m before any loop (dynamics.compiled)
+    watched, rotations, bad_body = m.bodies.watched, s.work.rotation, s.bad_body   # fields first
     for b in range(b_count):
         rotation = rotations[b]
         for i in range(3):
@@ -45,11 +84,9 @@ def _check(m, y, bad_body):
             if not np.isfinite(y[7 * b_count + 6 * b + i]):
                 bad_body[0] = b
                 return NOT_FINITE
-        if hs_active[b]:
+        if watched[b]:
             quaternion_matrix(y[3 * b_count + 4 * b:3 * b_count + 4 * b + 4], rotation)
-            pitch = np.arcsin(min(1.0, max(-1.0, -rotation[2, 0])))
-            roll = np.arctan2(rotation[2, 1], rotation[2, 2])
-            if abs(roll) > MAX_TILT or abs(pitch) > MAX_TILT:
+            if exceeds_tilt(rotation):
                 bad_body[0] = b
                 return CAPSIZED
     return 0
@@ -65,27 +102,29 @@ def _normalise(y, b_count):
 
 
 @njit(cache=True, _nrt=False)
-def _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new, err, history, count, user,
-             step_cache, cache, line_warm, line_error):
-    """One attempted step [t, t + h]: the stages into k (s + 1, n) (k[0] = f), the new state
-    into y_new and the embedded error into err; returns the error's RMS norm scaled by
-    ``atol + rtol |y|`` (0 for a fixed-step method). Without numba's reference counting (no
-    allocation here or below; ``dynamics.compiled``: the cuboid's right-hand side 5.2 -> 1.6 us)."""
-    s = b.shape[0]
+def _attempt(m, s, tableau, rtol, atol, t, h):
+    """One attempted step [t, t + h] from (s.y, s.f): the stages into s.step.k (s + 1, n)
+    (k[0] = f), the new state into s.step.y_new and the embedded error into s.step.err; returns
+    the error's RMS norm scaled by ``atol + rtol |y|`` (0 for a fixed-step method). Without
+    numba's reference counting (no allocation here or below; ``dynamics.compiled``)."""
+    A, b, e, c, adaptive = tableau.A, tableau.b, tableau.e, tableau.c, tableau.adaptive
+    y, f, work = s.y, s.f, s.step
+    k, y_stage, y_new, err = work.k, work.y_stage, work.y_new, work.err
+    stages = b.shape[0]
     n = y.shape[0]
     for i in range(n):
         k[0, i] = f[i]
-    for st in range(1, s):
+    for st in range(1, stages):
         for i in range(n):
             acc = 0.0
             for j in range(st):
                 acc += A[st, j] * k[j, i]
             y_stage[i] = y[i] + h * acc
-        rhs_kernel(t + c[st] * h, y_stage, m, history, count, user, k[st], step_cache, cache, line_warm, line_error)
+        rhs_kernel(t + c[st] * h, y_stage, m, s, k[st], True)
     for i in range(n):
         acc = 0.0
         ea = 0.0
-        for j in range(s):
+        for j in range(stages):
             acc += b[j] * k[j, i]
             ea += e[j] * k[j, i]
         y_new[i] = y[i] + h * acc
@@ -100,46 +139,40 @@ def _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new,
 
 
 @njit(cache=True)
-def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_step, fixed_step,
-            t_end, t_stop, max_steps, y, f, clock, counters, history, count, user,
-            output_times, y_out, forces_out, tensions_out, bad_body, line_warm, line_error, lines_out,
-            reactions_out, joint_violation):
-    """Advance (clock[0] = t, clock[1] = h) from t to min(t_stop, t_end).
-
-    Tableau: A (s, s), b (s,), e (s,) = b - b_hat (zeros for a fixed-step method), c (s,),
-    beta (M, s + 1) continuous-extension coefficients. y, f (n_y,): state and f(t, y), updated
-    in place. counters: [steps, rejected, rhs evaluations, next output index]. Outputs are
-    written at output_times into y_out (n_out, n_y), forces_out (n_out, B, 6, 6) and
-    tensions_out (n_out, n_springs), the joint reactions into reactions_out (n_out, n_joints, 6).
+def advance(m, s, tableau, options, t_stop, outputs):
+    """Advance the run state s (:data:`~flotilla.dynamics.compiled.RunState`: s.clock[0] = t,
+    s.clock[1] = h; s.y, s.f the state and f(t, y), updated in place) of the compiled model m
+    from t to min(t_stop, options.t_end) with the method ``tableau`` (:data:`Tableau`) and the
+    step control ``options`` (:data:`StepOptions`). s.counters: [steps, rejected, rhs
+    evaluations, next output index]. Outputs are written at outputs.times (:data:`Outputs`).
     With joints every accepted state is projected onto them (``EquationsOfMotion.project``) and
-    joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a
-    status code (module constants); on failure the time is clock[0] and the body bad_body[0]
-    (or -1).
+    s.joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a
+    status code (module constants); on failure the time is s.clock[0] and the body
+    s.bad_body[0] (or -1).
     """
-    s = b.shape[0]
-    n = y.shape[0]
+    # every field before the loop: a field read inside it defeats numba's reference-count
+    # pruning, and the calls with m and s then count all of their arrays (dynamics.compiled)
+    y, f, clock, counters, memory, bad_body = s.y, s.f, s.clock, s.counters, s.memory, s.bad_body
+    step_cache, cache, joint_violation, line_error = s.step_cache, s.history_cache, s.joint_violation, \
+        s.forces.catenary.error
+    work = s.step
+    k, y_new, f_new, raw_end, out_row, end_delta, before = work.k, work.y_new, work.f_new, work.raw_end, \
+        work.out_row, work.end_delta, work.before
+    beta, exponent, adaptive, stages = tableau.beta, tableau.exponent, tableau.adaptive, tableau.b.shape[0]
+    rtol, atol, max_step, min_step = options.rtol, options.atol, options.max_step, options.min_step
+    fixed_step, t_end, max_steps = options.fixed_step, options.t_end, options.max_steps
+    output_times, y_out, forces_out, tensions_out = outputs.times, outputs.y, outputs.forces, outputs.tensions
+    lines_out, reactions_out = outputs.lines, outputs.reactions
     b_count = m.n_bodies
-    k = np.zeros((s + 1, n))
-    y_stage = np.empty(n)
-    y_new = np.empty(n)
-    err = np.empty(n)
-    f_new = np.empty(n)
-    raw_end = np.empty(n)
-    out_row = np.empty(n)
-    end_delta = np.empty(n)
+    has_events = s.events.sides.shape[0] > 0      # hawsers or fenders
+    conv = m.radiation.convolution
+    has_convolution, has_joints = m.radiation.has_convolution, m.joints.offsets[-1] > 0
+    n = y.shape[0]
     n_out = output_times.shape[0]
-    step_cache = np.zeros(3)
-    cache = np.zeros((4, 6 * m.n_bodies))
-    before = np.zeros(2)
     t = clock[0]
     h = clock[1]
     previous_rejected = False
     vel = slice(7 * b_count, 13 * b_count)
-    # every field of m before the loop: a field read inside it defeats numba's reference-count
-    # pruning, and the calls with m then count all of m's arrays (1.6-1.9 us a call measured in
-    # a function with m used in a branch; see dynamics.compiled)
-    has_events = m.contacts.sides.shape[0] > 0      # hawsers or fenders
-    has_convolution, conv, has_joints = m.has_convolution, m.conv, m.joints.offsets[-1] > 0
     bad_body[0] = -1
     while t < t_end - 1e-12 * max(1.0, abs(t_end)):
         if t >= t_stop:
@@ -156,13 +189,12 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             h = min(fixed_step, t_end - t)
         # the convolution's stored history is fixed during the step: evaluate it once
         if has_convolution:
-            history_cache_kernel(conv, history, count, t, h, cache)
+            history_cache_kernel(conv, memory, t, h, cache)
             step_cache[0] = 1.0
             step_cache[1] = t
             step_cache[2] = h
-        err_norm = _attempt(m, A, b, e, c, adaptive, rtol, atol, t, h, y, f, k, y_stage, y_new, err, history, count,
-                            user, step_cache, cache, line_warm, line_error)
-        counters[2] += s - 1
+        err_norm = _attempt(m, s, tableau, rtol, atol, t, h)
+        counters[2] += stages - 1
         t_new = t + h
         if adaptive:
             if not err_norm <= 1.0:
@@ -191,11 +223,11 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             project_model(m, y_new, before)
             for i in range(2):
                 joint_violation[i] = max(joint_violation[i], before[i])
-        status = _check(m, y_new, bad_body)
+        status = _check(m, s, y_new)
         if status != 0:
             clock[0] = t_new
             return status
-        rhs_kernel(t_new, y_new, m, history, count, user, f_new, step_cache, cache, line_warm, line_error)
+        rhs_kernel(t_new, y_new, m, s, f_new, True)
         counters[2] += 1
         if line_error[0] >= 0:
             clock[0] = t_new
@@ -204,14 +236,12 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             return LINE_FAILED
         counters[0] += 1
         for i in range(n):
-            k[s, i] = f_new[i]
+            k[stages, i] = f_new[i]
         # contact, slack and break events: the step ends at the first one (dynamics.event_location)
         if has_events:
-            t_new = locate_events(m, t, h, y, k, beta, y_new, raw_end, f_new, history, count, user, step_cache,
-                                  cache, line_warm, line_error, counters)
+            t_new = locate_events(m, s, t, h, beta)
         if has_convolution:
-            append_history_kernel(conv, history, count, t, y[vel], f[vel], t_new,
-                                  y_new[vel], f_new[vel])
+            append_history_kernel(conv, memory, t, y[vel], f[vel], t_new, y_new[vel], f_new[vel])
         for i in range(n):
             end_delta[i] = y_new[i] - raw_end[i]
         # dense output at the output times in (t, t_new]
@@ -223,12 +253,11 @@ def advance(m, A, b, e, c, beta, exponent, adaptive, rtol, atol, max_step, min_s
             dense_state(y, h, k, beta, theta, end_delta, out_row)
             for i in range(n):
                 y_out[j_out, i] = out_row[i]
-            breakdown_kernel(output_times[j_out], out_row, m, history, count, user,
-                             forces_out[j_out], tensions_out[j_out], line_warm, line_error, lines_out[j_out],
-                             reactions_out[j_out])
+            breakdown_kernel(output_times[j_out], out_row, m, s, forces_out[j_out], tensions_out[j_out],
+                             lines_out[j_out], reactions_out[j_out])
             counters[3] += 1
         if has_events:
-            fire_events(m, t_new, y_new, f_new, history, count, user, line_warm, line_error, counters)
+            fire_events(m, s, t_new, y_new, f_new)
         for i in range(n):
             y[i] = y_new[i]
             f[i] = f_new[i]

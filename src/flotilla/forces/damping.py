@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,9 +30,31 @@ def damping_force(model: DampingModel, kinematics: Kinematics) -> np.ndarray:
              + np.einsum("bij,bj->bi", model.quadratic, np.abs(nu) * nu))
 
 
+# -- compiled ------------------------------------------------------------------------------------
+DampingArrays = namedtuple("DampingArrays", ["linear", "quadratic"])
+"""The damping in the compiled model (:func:`pack`): ``linear``, ``quadratic`` (B, 6, 6) as in
+:class:`DampingModel`."""
+
+NO_STATE = np.zeros(0)
+"""The run state of a force kind that keeps none (``dynamics.registry``): an empty array."""
+
+
+def pack(model: DampingModel) -> DampingArrays:
+    """The :data:`DampingArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    return DampingArrays(linear=f8(model.linear), quadratic=f8(model.quadratic))
+
+
+def new_state(model: DampingModel):
+    """The damping keeps no run state: :data:`NO_STATE`."""
+    return NO_STATE
+
+
 @njit(cache=True)
-def accumulate_damping(linear, quadratic, velocity, out):
-    """Compiled :func:`damping_force`: adds to ``out`` (B, 6); velocity (B, 6)."""
+def accumulate_damping(damping, state, t, position, rotation, velocity, out):
+    """Compiled :func:`damping_force` (the force kinds' signature, ``dynamics.registry``): adds to
+    ``out`` (B, 6); velocity (B, 6) [m/s, rad/s]; the other arguments are not used."""
+    linear, quadratic = damping.linear, damping.quadratic
     for b in range(velocity.shape[0]):
         for i in range(6):
             acc = 0.0

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -175,6 +176,62 @@ def evaluate_grid(values, derivatives, time_step, t, out):
         d1 = derivatives[i + 1, c] * time_step
         out[c] = v0 + tau * (d0 + tau * ((3.0 * (v1 - v0) - 2.0 * d0 - d1)
                                          + tau * (2.0 * (v0 - v1) + d0 + d1)))
+
+
+ExcitationArrays = namedtuple("ExcitationArrays", ["values", "derivatives", "time_step", "ramp_duration",
+                                                   "active"])
+"""The wave excitation in the compiled model (:func:`pack`): the grid's ``values`` and
+``derivatives`` (N + 1, 6B) [N, N m; N/s, N m/s] on ``j time_step`` [s], the ramp's
+``ramp_duration`` [s], ``active`` False in still water (then the arrays are zeros (2, 6B))."""
+
+ExcitationState = namedtuple("ExcitationState", ["force"])
+"""The excitation's run state: ``force`` (6B,) [N, N m] work array (the un-ramped force)."""
+
+
+def pack(model, t_end: float) -> ExcitationArrays:
+    """The :data:`ExcitationArrays` of ``model`` (``forces.excitation.ExcitationModel``),
+    synthesised on a grid covering [0, ``t_end``] [s] (:func:`synthesise`)."""
+    n = model.amplitudes.shape[1]
+    active = model.omega.size > 0 and bool(np.any(model.amplitudes))
+    if active:
+        grid = synthesise(model.omega, model.amplitudes, t_end)
+        values, derivatives, time_step = grid.values, grid.derivatives, grid.time_step
+    else:
+        values, derivatives, time_step = np.zeros((2, n)), np.zeros((2, n)), 1.0
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    return ExcitationArrays(values=f8(values), derivatives=f8(derivatives), time_step=float(time_step),
+                            ramp_duration=float(model.ramp_duration), active=active)
+
+
+def new_state(model) -> ExcitationState:
+    """A fresh :data:`ExcitationState` for ``model`` (``ExcitationModel``)."""
+    return ExcitationState(force=np.zeros(model.amplitudes.shape[1]))
+
+
+@njit(cache=True)
+def smooth_ramp_scalar(t, duration):
+    """The start-up ramp of ``waves.ramp.smooth_ramp`` at a scalar t [s] (compiled)."""
+    if duration <= 0.0 or t >= duration:
+        return 1.0
+    if t <= 0.0:
+        return 0.0
+    return 0.5 * (1.0 - np.cos(np.pi * t / duration))
+
+
+@njit(cache=True)
+def accumulate_excitation(excitation, state, t, position, rotation, velocity, out):
+    """The ramped wave excitation at t [s] added to out (B, 6) [N, N m] (the force kinds'
+    signature, ``dynamics.registry``); the kinematics are not used."""
+    values, derivatives, time_step, ramp_duration = excitation.values, excitation.derivatives, \
+        excitation.time_step, excitation.ramp_duration
+    active, force = excitation.active, state.force
+    if not active:
+        return
+    evaluate_grid(values, derivatives, time_step, t, force)
+    ramp = smooth_ramp_scalar(t, ramp_duration)
+    for b in range(out.shape[0]):
+        for i in range(6):
+            out[b, i] += ramp * force[6 * b + i]
 
 
 def default_time_step(omega_max: float, tolerance: float = 1e-6) -> float:

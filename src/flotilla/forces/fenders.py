@@ -48,6 +48,7 @@ crossing 0 at contact and separation), continuous in the state.
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,7 +56,7 @@ from numba import njit
 
 from ..kinematics import Kinematics
 from .point_loads import add_point_force, material_velocity, place_point
-from .tables import CurveArrays, curve_value, evaluate_packed, pack_curves
+from .tables import CurveArrays, curve_record, curve_value, evaluate_record, pack_curves
 
 DEFAULT_FRICTION_VELOCITY = 0.01
 """Default regularisation velocity v_eps [m/s] of the fender friction."""
@@ -207,12 +208,44 @@ def fender_events(model: FenderModel, kinematics: Kinematics) -> np.ndarray:
 # Compiled kernels
 # ---------------------------------------------------------------------------------------------
 
+FenderArrays = namedtuple("FenderArrays", ["body_a", "local_a", "body_b", "local_b", "normal_b",
+                                           "uncompressed_length", "argument_scale", "curves", "damping", "friction",
+                                           "friction_velocity"])
+"""The fenders in the compiled model (:func:`pack`): the arrays of :class:`FenderModel`
+(``body_a``, ``body_b`` (n,) int, ``local_a``, ``local_b``, ``normal_b`` (n, 3), ``uncompressed_length``
+(n,) [m], ``argument_scale`` (n,), ``damping`` (n,) [N s/m], ``friction`` (n,),
+``friction_velocity`` (n,) [m/s]) and the reaction curves as a :data:`~.tables.CurveRecord`."""
+
+FenderState = namedtuple("FenderState", ["normal_force", "deflection", "scratch"])
+"""The fenders' run state (:func:`new_state`): ``normal_force`` (n,) [N] and ``deflection``
+(n,) [m] of the last evaluation, ``scratch`` (5, 3) work array (nothing is allocated)."""
+
+
+def pack(model: FenderModel) -> FenderArrays:
+    """The :data:`FenderArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    return FenderArrays(body_a=i8(model.body_a), local_a=f8(np.reshape(model.local_a, (-1, 3))),
+                        body_b=i8(model.body_b), local_b=f8(np.reshape(model.local_b, (-1, 3))),
+                        normal_b=f8(np.reshape(model.normal_b, (-1, 3))),
+                        uncompressed_length=f8(model.uncompressed_length), argument_scale=f8(model.argument_scale),
+                        curves=curve_record(model.curves), damping=f8(model.damping), friction=f8(model.friction),
+                        friction_velocity=f8(model.friction_velocity))
+
+
+def new_state(model: FenderModel) -> FenderState:
+    """A fresh :data:`FenderState`."""
+    return FenderState(normal_force=np.zeros(model.count), deflection=np.zeros(model.count),
+                       scratch=np.zeros((5, 3)))
+
+
 @njit(cache=True)
-def _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, xb, normal):
+def _gap(s, fenders, position, rotation, xa, xb, normal):
     """Gap [m] of fender ``s``; fills x_a, x_b and the global normal."""
-    place_point(body_a[s], local_a[s], position, rotation, xa)
-    place_point(body_b[s], local_b[s], position, rotation, xb)
-    b = body_b[s]
+    normal_b = fenders.normal_b
+    place_point(fenders.body_a[s], fenders.local_a[s], position, rotation, xa)
+    place_point(fenders.body_b[s], fenders.local_b[s], position, rotation, xb)
+    b = fenders.body_b[s]
     if b >= 0:
         for i in range(3):
             normal[i] = rotation[b, i, 0] * normal_b[s, 0] + rotation[b, i, 1] * normal_b[s, 1] + \
@@ -224,16 +257,18 @@ def _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, 
 
 
 @njit(cache=True)
-def accumulate_fenders(body_a, local_a, body_b, local_b, normal_b, uncompressed_length, argument_scale,
-                       curve_kind, curve_x, curve_y, curve_offset, curve_coefficients, coefficient_offset,
-                       damping, friction, friction_velocity, position, rotation, velocity, out,
-                       normal_force, deflection, scratch):
-    """Compiled :func:`fender_forces`: adds to ``out`` (B, 6), writes ``normal_force`` (n,) [N]
-    and ``deflection`` (n,) [m]. The curve arrays are the fields of :class:`~.tables.CurveArrays`;
-    ``scratch`` (5, 3) work array (nothing is allocated, as :func:`~.hawsers.accumulate_hawsers`)."""
+def accumulate_fenders(fenders, state, t, position, rotation, velocity, out):
+    """Compiled :func:`fender_forces` (the force kinds' signature, ``dynamics.registry``): adds to
+    ``out`` (B, 6), writes ``state.normal_force`` (n,) [N] and ``state.deflection`` (n,) [m];
+    position (B, 3) [m], rotation (B, 3, 3), velocity (B, 6); t not used."""
+    body_a, body_b, uncompressed_length, argument_scale = fenders.body_a, fenders.body_b, \
+        fenders.uncompressed_length, fenders.argument_scale
+    curves, damping, friction, friction_velocity = fenders.curves, fenders.damping, fenders.friction, \
+        fenders.friction_velocity
+    normal_force, deflection, scratch = state.normal_force, state.deflection, state.scratch
     xa, xb, normal, va, vb = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
     for s in range(uncompressed_length.shape[0]):
-        gap = _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, xb, normal)
+        gap = _gap(s, fenders, position, rotation, xa, xb, normal)
         d = uncompressed_length[s] - gap
         if d <= 0.0:
             normal_force[s] = 0.0
@@ -244,8 +279,7 @@ def accumulate_fenders(body_a, local_a, body_b, local_b, normal_b, uncompressed_
         material_velocity(body_b[s], xa, position, velocity, vb)
         r0, r1, r2 = va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]
         vn = r0 * normal[0] + r1 * normal[1] + r2 * normal[2]
-        value, _ = evaluate_packed(s, curve_kind, curve_x, curve_y, curve_offset, curve_coefficients,
-                                   coefficient_offset, argument_scale[s] * d)
+        value, _ = evaluate_record(s, curves, argument_scale[s] * d)
         fn = value - damping[s] * vn
         if fn < 0.0:
             fn = 0.0
@@ -262,20 +296,11 @@ def accumulate_fenders(body_a, local_a, body_b, local_b, normal_b, uncompressed_
 
 
 @njit(cache=True)
-def fender_event_values(body_a, local_a, body_b, local_b, normal_b, uncompressed_length, position, rotation,
-                        events):
+def fender_event_values(fenders, position, rotation, events):
     """Compiled :func:`fender_events` into ``events`` (n,)."""
     xa = np.zeros(3)
     xb = np.zeros(3)
     normal = np.zeros(3)
+    uncompressed_length = fenders.uncompressed_length
     for s in range(uncompressed_length.shape[0]):
-        events[s] = _gap(s, body_a, local_a, body_b, local_b, normal_b, position, rotation, xa, xb, normal) - \
-            uncompressed_length[s]
-
-
-def kernel_arguments(model: FenderModel) -> tuple:
-    """The model's arrays in the order of :func:`accumulate_fenders` (up to ``friction_velocity``)."""
-    c = model.curves
-    return (model.body_a, model.local_a, model.body_b, model.local_b, model.normal_b, model.uncompressed_length,
-            model.argument_scale, c.kind, c.x, c.y, c.offset, c.coefficients, c.coefficient_offset,
-            model.damping, model.friction, model.friction_velocity)
+        events[s] = _gap(s, fenders, position, rotation, xa, xb, normal) - uncompressed_length[s]

@@ -27,6 +27,7 @@ breaks; the constant -1 for a line without a breaking load). With damping, ``T``
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +36,7 @@ from numba import njit
 from ..kinematics import Kinematics
 from .point_loads import add_point_force, add_point_forces, material_velocity, place_point
 from .springs import end_points
-from .tables import Curve, CurveArrays, curve_value, evaluate_packed, invert_curve, pack_curves
+from .tables import Curve, CurveArrays, curve_record, curve_value, evaluate_record, invert_curve, pack_curves
 
 
 @dataclass(frozen=True)
@@ -219,45 +220,68 @@ def hawser_events(model: HawserModel, kinematics: Kinematics, broken: np.ndarray
 # Compiled kernels. Shared geometry helpers (also used by :mod:`.fenders`).
 # ---------------------------------------------------------------------------------------------
 
+HawserArrays = namedtuple("HawserArrays", ["body_a", "local_a", "body_b", "local_b", "unstretched_length",
+                                           "argument_scale", "curves", "damping", "breaking_load"])
+"""The hawsers in the compiled model (:func:`pack`): the arrays of :class:`HawserModel`
+(``body_a``, ``body_b`` (n,) int, ``local_a``, ``local_b`` (n, 3) [m], ``unstretched_length``
+(n,) [m], ``argument_scale`` (n,), ``damping`` (n,) [N s/m], ``breaking_load`` (n,) [N], 0: none)
+and the force-elongation curves as a :data:`~.tables.CurveRecord`."""
+
+HawserState = namedtuple("HawserState", ["broken", "tensions", "scratch"])
+"""The hawsers' run state (:func:`new_state`): ``broken`` (n,) bool (set by the break events,
+``dynamics.contacts``), ``tensions`` (n,) [N] of the last evaluation, ``scratch`` (4, 3) work
+array (nothing is allocated: the right-hand side is compiled without reference counting)."""
+
+
+def pack(model: HawserModel) -> HawserArrays:
+    """The :data:`HawserArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    return HawserArrays(body_a=i8(model.body_a), local_a=f8(np.reshape(model.local_a, (-1, 3))),
+                        body_b=i8(model.body_b), local_b=f8(np.reshape(model.local_b, (-1, 3))),
+                        unstretched_length=f8(model.unstretched_length), argument_scale=f8(model.argument_scale),
+                        curves=curve_record(model.curves), damping=f8(model.damping),
+                        breaking_load=f8(model.breaking_load))
+
+
+def new_state(model: HawserModel) -> HawserState:
+    """A fresh :data:`HawserState`: nothing broken."""
+    return HawserState(broken=model.no_breaks(), tensions=np.zeros(model.count), scratch=np.zeros((4, 3)))
+
+
 @njit(cache=True)
-def _line(s, body_a, local_a, body_b, local_b, unstretched_length, argument_scale, curve_kind, curve_x,
-          curve_y, curve_offset, curve_coefficients, coefficient_offset, damping, position, rotation,
-          velocity, broken, xa, xb, va, vb):
-    """Length [m], elongation [m] and tension [N] of line ``s``; fills the end points xa, xb."""
+def _line(s, hawsers, position, rotation, velocity, broken, scratch):
+    """Length [m], elongation [m] and tension [N] of line ``s``; its end points into
+    scratch[0] (x_a) and scratch[1] (x_b), scratch (4, 3)."""
+    xa, xb, va, vb = scratch[0], scratch[1], scratch[2], scratch[3]
+    body_a, local_a, body_b, local_b = hawsers.body_a, hawsers.local_a, hawsers.body_b, hawsers.local_b
     place_point(body_a[s], local_a[s], position, rotation, xa)
     place_point(body_b[s], local_b[s], position, rotation, xb)
     r0, r1, r2 = xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]
     length = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
-    elongation = length - unstretched_length[s]
+    elongation = length - hawsers.unstretched_length[s]
     tension = 0.0
     if elongation > 0.0 and length > 0.0 and not broken[s]:
         material_velocity(body_a[s], xa, position, velocity, va)
         material_velocity(body_b[s], xb, position, velocity, vb)
         rate = (r0 * (va[0] - vb[0]) + r1 * (va[1] - vb[1]) + r2 * (va[2] - vb[2])) / length
-        value, _ = evaluate_packed(s, curve_kind, curve_x, curve_y, curve_offset, curve_coefficients,
-                                   coefficient_offset, argument_scale[s] * elongation)
-        tension = value + damping[s] * rate
+        value, _ = evaluate_record(s, hawsers.curves, hawsers.argument_scale[s] * elongation)
+        tension = value + hawsers.damping[s] * rate
         if tension < 0.0:
             tension = 0.0
     return length, elongation, tension
 
 
 @njit(cache=True)
-def accumulate_hawsers(body_a, local_a, body_b, local_b, unstretched_length, argument_scale, curve_kind,
-                       curve_x, curve_y, curve_offset, curve_coefficients, coefficient_offset, damping,
-                       position, rotation, velocity, broken, out, tensions, scratch):
-    """Compiled :func:`hawser_force`: adds to ``out`` (B, 6) and writes ``tensions`` (n,) [N].
-
-    The curve arrays are the fields of :class:`~.tables.CurveArrays`; ``broken`` (n,) bool;
-    ``scratch`` (4, 3) work array (nothing is allocated: the right-hand side is compiled without
-    reference counting, ``dynamics.compiled``).
-    """
-    xa, xb, va, vb = scratch[0], scratch[1], scratch[2], scratch[3]
-    for s in range(unstretched_length.shape[0]):
-        length, _, tension = _line(s, body_a, local_a, body_b, local_b, unstretched_length, argument_scale,
-                                   curve_kind, curve_x, curve_y, curve_offset, curve_coefficients,
-                                   coefficient_offset, damping, position, rotation, velocity, broken,
-                                   xa, xb, va, vb)
+def accumulate_hawsers(hawsers, state, t, position, rotation, velocity, out):
+    """Compiled :func:`hawser_force` (the force kinds' signature, ``dynamics.registry``): adds to
+    ``out`` (B, 6) and writes ``state.tensions`` (n,) [N]; the lines ``state.broken`` pull
+    nothing. position (B, 3) [m], rotation (B, 3, 3), velocity (B, 6); t not used."""
+    broken, tensions, scratch = state.broken, state.tensions, state.scratch
+    body_a, body_b = hawsers.body_a, hawsers.body_b
+    xa, xb = scratch[0], scratch[1]
+    for s in range(body_a.shape[0]):
+        length, _, tension = _line(s, hawsers, position, rotation, velocity, broken, scratch)
         tensions[s] = tension
         if tension == 0.0:
             continue
@@ -268,26 +292,11 @@ def accumulate_hawsers(body_a, local_a, body_b, local_b, unstretched_length, arg
 
 
 @njit(cache=True)
-def hawser_event_values(body_a, local_a, body_b, local_b, unstretched_length, argument_scale, curve_kind,
-                        curve_x, curve_y, curve_offset, curve_coefficients, coefficient_offset, damping,
-                        breaking_load, position, rotation, velocity, broken, events):
+def hawser_event_values(hawsers, position, rotation, velocity, broken, events):
     """Compiled :func:`hawser_events` into ``events`` (n, 2)."""
-    xa = np.zeros(3)
-    xb = np.zeros(3)
-    va = np.zeros(3)
-    vb = np.zeros(3)
-    for s in range(unstretched_length.shape[0]):
-        _, elongation, tension = _line(s, body_a, local_a, body_b, local_b, unstretched_length, argument_scale,
-                                       curve_kind, curve_x, curve_y, curve_offset, curve_coefficients,
-                                       coefficient_offset, damping, position, rotation, velocity, broken,
-                                       xa, xb, va, vb)
+    scratch = np.zeros((4, 3))
+    breaking_load = hawsers.breaking_load
+    for s in range(breaking_load.shape[0]):
+        _, elongation, tension = _line(s, hawsers, position, rotation, velocity, broken, scratch)
         events[s, 0] = elongation
         events[s, 1] = tension - breaking_load[s] if breaking_load[s] > 0.0 else -1.0
-
-
-def kernel_arguments(model: HawserModel) -> tuple:
-    """The model's arrays in the order of :func:`accumulate_hawsers` (up to ``damping``)."""
-    c = model.curves
-    return (model.body_a, model.local_a, model.body_b, model.local_b, model.unstretched_length,
-            model.argument_scale, c.kind, c.x, c.y, c.offset, c.coefficients, c.coefficient_offset,
-            model.damping)

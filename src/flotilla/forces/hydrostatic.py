@@ -16,11 +16,13 @@ aligned, is reproduced by rotating ``f_static`` with the heading).
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
+from ..conventions import euler_angles
 from ..kinematics import Kinematics
 
 
@@ -53,20 +55,36 @@ def hydrostatic_force(model: HydrostaticModel, kinematics: Kinematics) -> np.nda
     return out
 
 
-@njit(cache=True)
-def accumulate_hydrostatic(stiffness, static_force, rest_height, position, rotation, out):
-    """Compiled :func:`hydrostatic_force`: adds the force of every body to ``out`` (B, 6).
+# -- compiled ------------------------------------------------------------------------------------
+HydrostaticArrays = namedtuple("HydrostaticArrays", ["stiffness", "static_force", "rest_height", "active"])
+"""The hydrostatics in the compiled model (:func:`pack`): ``stiffness`` (B, 6, 6),
+``static_force`` (B, 6), ``rest_height`` (B,) as in :class:`HydrostaticModel`; ``active`` (B,)
+bool: the bodies with a non-zero stiffness (floating bodies)."""
 
-    stiffness (B, 6, 6), static_force (B, 6), rest_height (B,), position (B, 3),
-    rotation (B, 3, 3). Euler angles from the rotation matrix as in
-    ``conventions.euler_from_rotation_matrix`` (no gimbal-lock branch: a floating body near
-    pitch +-90 deg has left the range of linear hydrostatics long before).
-    """
+
+def pack(model: HydrostaticModel) -> HydrostaticArrays:
+    """The :data:`HydrostaticArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    return HydrostaticArrays(stiffness=f8(model.stiffness), static_force=f8(model.static_force),
+                             rest_height=f8(model.rest_height),
+                             active=np.array([bool(np.any(k)) for k in model.stiffness], dtype=np.bool_))
+
+
+def new_state(model: HydrostaticModel):
+    """The hydrostatics keep no run state (``forces.damping.NO_STATE``)."""
+    from .damping import NO_STATE
+    return NO_STATE
+
+
+@njit(cache=True)
+def accumulate_hydrostatic(hydrostatics, state, t, position, rotation, velocity, out):
+    """Compiled :func:`hydrostatic_force` (the force kinds' signature, ``dynamics.registry``):
+    adds the force of every body to ``out`` (B, 6); position (B, 3) [m], rotation (B, 3, 3);
+    the other arguments are not used. Euler angles from ``conventions.euler_angles``."""
+    stiffness, static_force, rest_height = hydrostatics.stiffness, hydrostatics.static_force, \
+        hydrostatics.rest_height
     for b in range(rest_height.shape[0]):
-        S = rotation[b]
-        pitch = np.arcsin(min(1.0, max(-1.0, -S[2, 0])))
-        roll = np.arctan2(S[2, 1], S[2, 2])
-        yaw = np.arctan2(S[1, 0], S[0, 0])
+        roll, pitch, yaw = euler_angles(rotation[b])
         heave = position[b, 2] - rest_height[b]
         c, s = np.cos(yaw), np.sin(yaw)
         for k in (0, 3):

@@ -9,6 +9,7 @@ rotations), and moments about each CoG follow from the current lever arms.
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,10 +80,40 @@ def spring_force(model: SpringModel, kinematics: Kinematics) -> np.ndarray:
     return add_point_forces(out, kinematics.position, model.body_b, xb, -force_a)
 
 
+# -- compiled ------------------------------------------------------------------------------------
+SpringArrays = namedtuple("SpringArrays", ["body_a", "local_a", "body_b", "local_b", "stiffness",
+                                           "relaxation_length", "tension_only"])
+"""The springs in the compiled model (:func:`pack`): the arrays of :class:`SpringModel`
+(contiguous, int64 body indices, bool ``tension_only``)."""
+
+SpringState = namedtuple("SpringState", ["tensions"])
+"""The springs' part of the run state (:func:`new_state`): ``tensions`` (n,) [N] of the last
+evaluation (a work array, overwritten by every call of :func:`accumulate_springs`)."""
+
+
+def pack(model: SpringModel) -> SpringArrays:
+    """The :data:`SpringArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    return SpringArrays(body_a=i8(model.body_a), local_a=f8(np.reshape(model.local_a, (-1, 3))),
+                        body_b=i8(model.body_b), local_b=f8(np.reshape(model.local_b, (-1, 3))),
+                        stiffness=f8(model.stiffness), relaxation_length=f8(model.relaxation_length),
+                        tension_only=np.ascontiguousarray(model.tension_only, dtype=np.bool_))
+
+
+def new_state(model: SpringModel) -> SpringState:
+    """A fresh :data:`SpringState`."""
+    return SpringState(tensions=np.zeros(model.count))
+
+
 @njit(cache=True)
-def accumulate_springs(body_a, local_a, body_b, local_b, stiffness, relaxation_length, tension_only,
-                       position, rotation, out, tensions):
-    """Compiled :func:`spring_force`: adds to ``out`` (B, 6) and writes ``tensions`` (n,) [N]."""
+def accumulate_springs(springs, state, t, position, rotation, velocity, out):
+    """Compiled :func:`spring_force` (the force kinds' signature, ``dynamics.registry``): adds to
+    ``out`` (B, 6) and writes ``state.tensions`` (n,) [N]; position (B, 3) [m], rotation
+    (B, 3, 3), velocity (B, 6) (not used); t [s] not used."""
+    body_a, local_a, body_b, local_b = springs.body_a, springs.local_a, springs.body_b, springs.local_b
+    stiffness, relaxation_length, tension_only = springs.stiffness, springs.relaxation_length, springs.tension_only
+    tensions = state.tensions
     for s in range(stiffness.shape[0]):
         xa = point_position(body_a[s], local_a[s], position, rotation)
         xb = point_position(body_b[s], local_b[s], position, rotation)

@@ -32,6 +32,7 @@ reference.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -279,3 +280,23 @@ def evaluate_packed(i, kind, x_table, y_table, offset, coefficients, coefficient
     b = offset[i + 1]
     return evaluate_curve(kind[i], x_table[a:b], y_table[a:b],
                           coefficients[coefficient_offset[i]:coefficient_offset[i + 1]], x)
+
+
+CurveRecord = namedtuple("CurveRecord", ["kind", "x", "y", "offset", "coefficients", "coefficient_offset"])
+"""The fields of :class:`CurveArrays` as a namedtuple, the form the compiled kernels take
+(:func:`curve_record`, :func:`evaluate_record`)."""
+
+
+def curve_record(curves: CurveArrays) -> CurveRecord:
+    """The :data:`CurveRecord` of packed curves (contiguous float64 / int64)."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    return CurveRecord(kind=i8(curves.kind), x=f8(curves.x), y=f8(curves.y), offset=i8(curves.offset),
+                       coefficients=f8(curves.coefficients), coefficient_offset=i8(curves.coefficient_offset))
+
+
+@njit(cache=True)
+def evaluate_record(i, curves, x):
+    """Compiled ``(y, dy/dx)`` of curve ``i`` of a :data:`CurveRecord` at ``x``."""
+    return evaluate_packed(i, curves.kind, curves.x, curves.y, curves.offset, curves.coefficients,
+                           curves.coefficient_offset, x)

@@ -39,6 +39,7 @@ from ..constraints.joints import (COMPONENTS, constraint_jacobian, joint_actuato
                                   reaction_on_second_body)
 from ..hydro.interpolate import check_frequency, coefficients_at, excitation_at
 from ..model.model import Model
+from ..statics.start import apply_start
 
 TRANSLATION_STEP = 1e-4   # m, finite-difference step for translations
 ROTATION_STEP = 1e-6      # rad, finite-difference step for rotations
@@ -56,6 +57,7 @@ def _rotation(theta: np.ndarray) -> np.ndarray:
 def linearisation_point(model: Model) -> tuple[np.ndarray, np.ndarray]:
     """CoG positions (B, 3) [m] and orientations (B, 3, 3) the model is linearised about: its
     static equilibrium when it starts from it (``model.equilibrium``), else rest."""
+    model = apply_start(model)   # simulation.start_from (statics.start)
     eq = model.equilibrium
     if eq is None:
         return model.rest_position, np.repeat(np.eye(3)[None], model.n_bodies, axis=0)
@@ -204,6 +206,7 @@ class LinearSystem:
 
     @classmethod
     def of(cls, model: Model) -> "LinearSystem":
+        model = apply_start(model)   # simulation.start_from (statics.start)
         if model.moordyn is not None:
             import warnings
             warnings.warn("the frequency-domain model leaves out the MoorDyn lines (they are not linearised); "
@@ -231,6 +234,7 @@ def mooring_stiffness(model: Model) -> np.ndarray:
     """Linearised mooring stiffness ``-dF_connections/dx`` (6B, 6B) at the linearisation point:
     springs, lines, joint springs and every other connection of the time domain (the statics'
     ``Equilibrium.mooring_stiffness`` when the model starts from its equilibrium)."""
+    model = apply_start(model)   # simulation.start_from (statics.start)
     if model.equilibrium is not None:
         return model.equilibrium.mooring_stiffness
     from ..statics.equilibrium import StaticForces, stiffness_matrices
@@ -267,6 +271,7 @@ def response_amplitude_operators(model: Model, omega: np.ndarray, directions: np
     joint)`` [W/m^2]: the mean power of each joint's damper per unit amplitude squared,
     ``0.5 c w^2 |S|^2`` (multiply by the amplitude squared).
     """
+    model = apply_start(model)   # simulation.start_from (statics.start)
     if model.hydro_database is None:
         raise ModelError("RAOs need a hydrodynamic database (no body has hydrodynamics)")
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -328,6 +333,7 @@ def natural_frequencies(model: Model, iterations: int = 50) -> tuple[np.ndarray,
     Modes with no stiffness (w = 0) are returned as 0. Returns (frequencies (n,), modes (n, n)).
     With joints only the ``n = 6B - m`` modes the joints allow are returned (modes (6B, n)).
     """
+    model = apply_start(model)   # simulation.start_from (statics.start)
     system = LinearSystem.of(model)
     N = system.null_space if system.null_space is not None else np.eye(model.n_dofs)
     n = N.shape[1]
@@ -370,6 +376,7 @@ def free_decay(model: Model, initial_displacement: np.ndarray, t: np.ndarray, *,
     ``omega_max_factor`` times the last frequency. Returns (n_t, 6B) [m, rad]. With joints the
     response stays within the motions they allow (``x0`` should satisfy ``J0 x0 = 0``).
     """
+    model = apply_start(model)   # simulation.start_from (statics.start)
     db = model.hydro_database
     system = LinearSystem.of(model)
     x0 = np.asarray(initial_displacement, dtype=float)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections import namedtuple
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -216,12 +217,6 @@ class CatenaryLineModel:
                    max_strain=float(max_strain), tolerance=float(tolerance),
                    max_iterations=int(max_iterations))
 
-    def kernel_arguments(self) -> tuple:
-        """The model's arrays and settings in the order :func:`accumulate_catenary` takes them."""
-        return (self.body, self.fairlead, self.anchor_body, self.anchor, self.segment_start,
-                self.length, self.weight, self.stiffness, self.joint_load, self.on_seabed,
-                self.friction, self.max_strain, self.tolerance, self.max_iterations)
-
     def new_warm_start(self) -> np.ndarray:
         """(n, 2) zeros: no previous solution (the solver starts from its cold guess)."""
         return np.zeros((self.count, 2))
@@ -289,17 +284,52 @@ def catenary_forces(model: CatenaryLineModel, kinematics: Kinematics,
 # Compiled kernel.
 # ---------------------------------------------------------------------------------------------
 
+CatenaryArrays = namedtuple("CatenaryArrays", [
+    "body", "fairlead", "anchor_body", "anchor", "segment_start", "length", "weight", "stiffness", "joint_load",
+    "on_seabed", "friction", "max_strain", "tolerance", "max_iterations"])
+"""The catenary lines in the compiled model (:func:`pack`): the arrays and settings of
+:class:`CatenaryLineModel` (n lines, S segments): ``body``, ``anchor_body`` (n,) int,
+``fairlead``, ``anchor`` (n, 3) [m], ``segment_start`` (n + 1,) int, ``length`` [m], ``weight``
+[N/m], ``stiffness`` [N], ``joint_load`` [N] (S,), ``on_seabed`` (n,) bool, ``friction`` (n,),
+``max_strain``, ``tolerance``, ``max_iterations`` of the solver."""
+
+CatenaryState = namedtuple("CatenaryState", ["warm_start", "error", "tension", "points"])
+"""The lines' run state (:func:`new_state`): ``warm_start`` (n, 2) [N] the last solution (H, V_F)
+of each line (the next starting point), ``error`` (2,) int [line, status] of the first line
+that could not be solved (-1: none), ``tension`` (n, 2) [N] the fairlead and anchor tensions of
+the last evaluation, ``points`` (2, 3) work array."""
+
+
+def pack(model: CatenaryLineModel) -> CatenaryArrays:
+    """The :data:`CatenaryArrays` of ``model``."""
+    return CatenaryArrays(body=model.body, fairlead=model.fairlead, anchor_body=model.anchor_body,
+                          anchor=model.anchor, segment_start=model.segment_start, length=model.length,
+                          weight=model.weight, stiffness=model.stiffness, joint_load=model.joint_load,
+                          on_seabed=model.on_seabed, friction=model.friction, max_strain=float(model.max_strain),
+                          tolerance=float(model.tolerance), max_iterations=int(model.max_iterations))
+
+
+def new_state(model: CatenaryLineModel) -> CatenaryState:
+    """A fresh :data:`CatenaryState`: no warm start, no error."""
+    return CatenaryState(warm_start=model.new_warm_start(), error=np.array([-1, 0], dtype=np.int64),
+                         tension=np.zeros((model.count, 2)), points=np.zeros((2, 3)))
+
+
 @njit(cache=True)
-def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, length, weight, stiffness,
-                        joint_load, on_seabed, friction, max_strain, tolerance, max_iterations,
-                        position, rotation, out, fairlead_tension, anchor_tension, warm_start, points):
+def solve_lines(lines, position, rotation, out, tension, warm_start, points):
     """Compiled :func:`catenary_forces`: adds the line forces to ``out`` (B, 6), writes the
-    tensions (n,) [N] and the solutions (H, V_F) into ``warm_start`` (n, 2), which it also
-    reads as the starting point; ``points`` (2, 3) work array (nothing is allocated: the
-    right-hand side is compiled without reference counting, ``dynamics.compiled``). Returns
-    ``(line, status)``: ``(-1, 0)`` when every line was solved, else the first failing line and
-    its status (see :func:`raise_line_error`); the lines before it have been added to ``out``.
+    fairlead and anchor tensions into ``tension`` (n, 2) [N] and the solutions (H, V_F) into
+    ``warm_start`` (n, 2), which it also reads as the starting point; ``points`` (2, 3) work
+    array (nothing is allocated: the right-hand side is compiled without reference counting,
+    ``dynamics.compiled``). Returns ``(line, status)``: ``(-1, 0)`` when every line was solved,
+    else the first failing line and its status (see :func:`raise_line_error`); the lines before
+    it have been added to ``out``.
     """
+    body, fairlead, anchor_body, anchor, segment_start = lines.body, lines.fairlead, lines.anchor_body, \
+        lines.anchor, lines.segment_start
+    length, weight, stiffness, joint_load, on_seabed, friction = lines.length, lines.weight, lines.stiffness, \
+        lines.joint_load, lines.on_seabed, lines.friction
+    max_strain, tolerance, max_iterations = lines.max_strain, lines.tolerance, lines.max_iterations
     x_f, x_a = points[0], points[1]
     for i in range(body.shape[0]):
         b = body[i]
@@ -320,8 +350,8 @@ def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, leng
             return i, status
         warm_start[i, 0] = h
         warm_start[i, 1] = v
-        fairlead_tension[i] = math.sqrt(h * h + v * v)
-        anchor_tension[i] = math.sqrt(h_a * h_a + v_a * v_a)
+        tension[i, 0] = math.sqrt(h * h + v * v)
+        tension[i, 1] = math.sqrt(h_a * h_a + v_a * v_a)
         ux = dx / span if span > 0.0 else 0.0
         uy = dy / span if span > 0.0 else 0.0
         add_point_force(b, x_f, -h * ux, -h * uy, -v, position, out)
@@ -329,8 +359,22 @@ def accumulate_catenary(body, fairlead, anchor_body, anchor, segment_start, leng
     return -1, 0
 
 
+@njit(cache=True)
+def accumulate_catenary(lines, state, t, position, rotation, velocity, out):
+    """:func:`solve_lines` with the force kinds' signature (``dynamics.registry``): the forces
+    added to ``out`` (B, 6), the tensions into ``state.tension``; the first line that cannot be
+    solved is recorded in ``state.error`` (if none is recorded yet)."""
+    tension, warm_start, points, error = state.tension, state.warm_start, state.points, state.error
+    if lines.body.shape[0] == 0:
+        return
+    failed, status = solve_lines(lines, position, rotation, out, tension, warm_start, points)
+    if failed >= 0 and error[0] < 0:
+        error[0] = failed
+        error[1] = status
+
+
 def raise_line_error(model: CatenaryLineModel, kinematics: Kinematics, line: int, status: int) -> None:
-    """Raise the :class:`LineError` of a failure reported by :func:`accumulate_catenary`."""
+    """Raise the :class:`LineError` of a failure reported by :func:`solve_lines`."""
     x_f, x_a = end_points(model, kinematics)
     delta = x_f[line] - x_a[line]
     a, b = model.segment_start[line], model.segment_start[line + 1]
@@ -348,10 +392,12 @@ def catenary_force(model: CatenaryLineModel, kinematics: Kinematics,
     anchor_tension = np.zeros(model.count)
     if model.count == 0:
         return out, fairlead_tension, anchor_tension
-    line, status = accumulate_catenary(*model.kernel_arguments(),
-                                       np.ascontiguousarray(kinematics.position, dtype=float),
-                                       np.ascontiguousarray(kinematics.rotation, dtype=float),
-                                       out, fairlead_tension, anchor_tension, warm_start, np.zeros((2, 3)))
+    tension = np.zeros((model.count, 2))
+    line, status = solve_lines(pack(model), np.ascontiguousarray(kinematics.position, dtype=float),
+                               np.ascontiguousarray(kinematics.rotation, dtype=float), out, tension, warm_start,
+                               np.zeros((2, 3)))
     if line >= 0:
         raise_line_error(model, kinematics, line, status)
+    fairlead_tension[:] = tension[:, 0]
+    anchor_tension[:] = tension[:, 1]
     return out, fairlead_tension, anchor_tension

@@ -673,7 +673,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     velocity[:, 3:] = np.radians(velocity[:, 3:])
     sim = case.simulation
     settings = SimulationSettings(sim.duration, sim.output_interval, sim.ramp_duration, sim.integrator,
-                                  sim.rtol, sim.atol, sim.time_step, sim.max_step)
+                                  sim.rtol, sim.atol, sim.time_step, sim.max_step, start_from=sim.start_from)
     # the database as seen by the model's DOFs (frequency domain): embed wet bodies, zero dry ones
     model = Model(
         name=case.name, body_names=tuple(names),
@@ -692,21 +692,9 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
         joints=_stabilised(joints, np.array([b.mass for b in case.bodies], dtype=float),
                            np.stack([_inertia(b) for b in case.bodies]), radiation.added_mass_infinite,
                            hydrostatics),
+        start_offset=np.concatenate([displacement[:, :3], np.radians(displacement[:, 3:])], axis=1),
     )
-    if sim.start_from == "equilibrium":
-        model = _at_equilibrium(model, displacement)
-    return model
-
-
-def _at_equilibrium(model: Model, displacement: np.ndarray) -> Model:
-    """``simulation.start_from: equilibrium``: the initial position is the static equilibrium
-    (``flotilla.statics``) plus the bodies' ``initial_conditions.displacement`` [m, deg]."""
-    from ..statics.equilibrium import start_from_equilibrium
-    offset = np.concatenate([displacement[:, :3], np.radians(displacement[:, 3:])], axis=1)
-    try:
-        return start_from_equilibrium(model, offset)
-    except FlotillaError as exc:
-        raise CaseFileError("simulation.start_from", f"equilibrium: {exc}", show_value=False) from None
+    return model   # at rest: whoever starts a run applies start_from (statics.start.apply_start)
 
 
 def _embed_database(db: HydroDatabase, n_bodies: int, wet: list[int]) -> HydroDatabase:

@@ -22,6 +22,7 @@ from ..constraints.joints import JointModel
 from ..forces.springs import SpringModel
 from ..lines.catenary_force import CatenaryLineModel
 from ..hydro.database import HydroDatabase
+from ..inertia import mass_matrix
 from ..waves.wave_field import WaveComponents
 
 
@@ -71,6 +72,8 @@ class SimulationSettings:
     atol: float
     time_step: float | None
     max_step: float | None
+    start_from: str = "rest"
+    """"rest" or "equilibrium" (``simulation.start_from``, applied by ``statics.start.apply_start``)."""
 
 
 @dataclass(frozen=True)
@@ -113,8 +116,13 @@ class Model:
     """Joints (``flotilla.constraints``); empty when the case has none."""
 
     equilibrium: object | None = None
-    """The static equilibrium (``flotilla.statics.Equilibrium``) when the case starts from it
-    (``simulation.start_from: equilibrium``); the frequency domain then linearises about it."""
+    """The static equilibrium (``flotilla.statics.Equilibrium``) once ``simulation.start_from:
+    equilibrium`` has been applied (``statics.start.apply_start``; None for the model
+    ``compile_case`` returns, which is at rest); the frequency domain then linearises about it."""
+
+    start_offset: np.ndarray | None = None
+    """(B, 6) [m, rad] the bodies' ``initial_conditions.displacement`` (translation, Euler angles),
+    applied after the equilibrium when the case starts from it (None: zeros)."""
 
     hawsers: HawserModel = field(default_factory=lambda: _no_connections()[0])
     """Hawsers and mooring lines with a force-elongation curve (``forces.hawsers``)."""
@@ -131,18 +139,15 @@ class Model:
         return 6 * len(self.body_names)
 
     def rigid_body_mass_matrix(self, rotation: np.ndarray | None = None) -> np.ndarray:
-        """(n, n) block-diagonal rigid-body mass matrix about the CoGs, global axes.
+        """(n, n) block-diagonal rigid-body mass matrix about the CoGs, global axes
+        (``flotilla.inertia``). rotation : (B, 3, 3) current orientations; identity (the rest
+        orientation) if None."""
+        return mass_matrix(self.mass, self.inertia, rotation)
 
-        rotation : (B, 3, 3) current orientations; identity (the rest orientation) if None.
-        """
-        n = self.n_dofs
-        M = np.zeros((n, n))
-        for b in range(self.n_bodies):
-            i = 6 * b
-            M[i:i + 3, i:i + 3] = self.mass[b] * np.eye(3)
-            S = np.eye(3) if rotation is None else rotation[b]
-            M[i + 3:i + 6, i + 3:i + 6] = S @ self.inertia[b] @ S.T
-        return M
+    def mass_matrix(self, rotation: np.ndarray | None = None) -> np.ndarray:
+        """``M_rb(S) + A_inf`` (n, n) (``flotilla.inertia``) at the orientations ``rotation``
+        (B, 3, 3) (rest if None)."""
+        return mass_matrix(self.mass, self.inertia, rotation, self.radiation.added_mass_infinite)
 
     def with_user_force(self, function: Callable | None) -> "Model":
         """A copy of the model with a user force ``f(t, state) -> (B, 6)`` (see forces.user)."""

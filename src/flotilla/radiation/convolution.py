@@ -148,8 +148,8 @@ class ConvolutionMemory:
 
 ConvolutionArrays = namedtuple("ConvolutionArrays", [
     "rows", "cols", "near", "time_step", "ahead", "input_columns", "output_rows",
-    "level_block", "level_parts", "level_spectra", "level_inputs",
-    "spectra_re", "spectra_im", "inputs_re", "inputs_im", "values", "state", "total_re", "total_im",
+    "level_block", "level_parts", "level_spectra", "level_inputs", "spectra_re", "spectra_im", "n_inputs",
+    "n_values",
 ])
 """The compiled convolution (:func:`convolution_arrays`). E significant entries ``(rows[e],
 cols[e])``; ``near`` (E, P + 2) their kernels [SI] on lags 0 .. P - 1, then two zeros (the
@@ -162,12 +162,32 @@ tile the lags from P to the kernel's end, blocks
 growing by a constant ratio: non-uniform partitioning, Gardner 1995). Flat, so that one type
 serves any number of levels: ``spectra_re``, ``spectra_im`` (real and imaginary parts), at
 ``level_spectra[v]`` the (Q, E, block + 1) array of ``dt`` times the FFT (length 2 block) of
-each partition (zero-padded). Mutable run state, fresh from each :func:`convolution_arrays`:
-``inputs_re``, ``inputs_im``, at ``level_inputs[v]`` the ring (Q, n, block + 1) of the
-spectra of the last Q input windows; ``values``
-(n_levels, n_values, n) the rings of each level's ``G_n`` [N, N m]; ``state`` (n_levels,) int
-the next block of each level; ``total_re``, ``total_im`` (n, largest block + 1) scratch of
-:func:`advance_far_field` (allocated once: zeroing them per call cost more than the blocks)."""
+each partition (zero-padded); ``n_inputs`` the size of the input spectra's rings and
+``n_values`` the length of each level's ring of ``G`` (:data:`ConvolutionState`). Immutable:
+what a run changes is in :data:`ConvolutionState`."""
+
+ConvolutionState = namedtuple("ConvolutionState", [
+    "history", "count", "inputs_re", "inputs_im", "values", "state", "total_re", "total_im",
+])
+"""The run state of the compiled convolution (:func:`convolution_state`): ``history`` (rows, n)
+[m/s, rad/s] the ring buffer of velocities on the grid ``j dt`` and ``count`` (1,) int the
+samples stored; ``inputs_re``, ``inputs_im`` (n_inputs,) at ``level_inputs[v]`` the ring
+(Q, n, block + 1) of the spectra of the last Q input windows; ``values`` (n_levels, n_values, n)
+the rings of each level's ``G_n`` [N, N m]; ``state`` (n_levels,) int the next block of each
+level; ``total_re``, ``total_im`` (n, largest block + 1) scratch of :func:`advance_far_field`
+(allocated once: zeroing them per call cost more than the blocks)."""
+
+
+def convolution_state(conv: ConvolutionArrays, history: np.ndarray, count: np.ndarray) -> ConvolutionState:
+    """A fresh :data:`ConvolutionState` over the ring buffer ``history`` (rows, n) and its
+    ``count`` (1,) int (kept, not copied); the far part is computed by :func:`restart_far_field`."""
+    n = history.shape[1]
+    largest = max((int(b) for b in conv.level_block), default=0)
+    return ConvolutionState(history=history, count=count, inputs_re=np.zeros(conv.n_inputs),
+                            inputs_im=np.zeros(conv.n_inputs),
+                            values=np.zeros((conv.level_block.shape[0], conv.n_values, n)),
+                            state=np.zeros(conv.level_block.shape[0], dtype=np.int64),
+                            total_re=np.zeros((n, largest + 1)), total_im=np.zeros((n, largest + 1)))
 
 
 def significant_kernel_entries(kernel: np.ndarray, threshold: float = 1e-3, reference: np.ndarray | None = None
@@ -277,10 +297,7 @@ def convolution_arrays(kernel: np.ndarray, dt: float, *, threshold: float = 1e-3
         input_columns=inputs_used.astype(np.int64), output_rows=np.unique(rows).astype(np.int64),
         level_block=i8([b for b, _, _ in levels]), level_parts=i8([q for _, _, q in levels]), level_spectra=i8(spectra_at), level_inputs=i8(inputs_at),
         spectra_re=np.ascontiguousarray(spectra.real), spectra_im=np.ascontiguousarray(spectra.imag),
-        inputs_re=np.zeros(size_inputs), inputs_im=np.zeros(size_inputs),
-        values=np.zeros((len(levels), n_values, n)),
-        state=np.zeros(len(levels), dtype=np.int64),
-        total_re=np.zeros((n, largest + 1)), total_im=np.zeros((n, largest + 1)))
+        n_inputs=int(size_inputs), n_values=int(n_values))
 
 
 def history_rows(conv: ConvolutionArrays, n_lag: int, max_step: float) -> int:
@@ -297,13 +314,15 @@ def _ring(c, size):
 
 
 @njit(cache=True)
-def _advance_level(conv, v, history, count, total_re, total_im):
+def _advance_level(conv, memory, v):
     """Every block of level v whose inputs are stored: block b (samples ``b block`` ..
     ``+ block - 1``) needs the velocities up to ``b block - ahead - 1``. Overlap-save: the
     window spectrum W_c (samples ``c block - ahead - block`` .. ``+ 2 block - 1``) is formed once,
     for c = b - 1; block b is the second half of ``IFFT(sum_q W_(b-q-1) H_q)``."""
-    ahead, values, state = conv.ahead, conv.values, conv.state
-    spectra_re, spectra_im, inputs_re, inputs_im = conv.spectra_re, conv.spectra_im, conv.inputs_re, conv.inputs_im
+    ahead, values, state = conv.ahead, memory.values, memory.state
+    history, count, total_re, total_im = memory.history, memory.count, memory.total_re, memory.total_im
+    spectra_re, spectra_im, inputs_re, inputs_im = conv.spectra_re, conv.spectra_im, memory.inputs_re, \
+        memory.inputs_im
     rows, cols, input_columns, output_rows = conv.rows, conv.cols, conv.input_columns, conv.output_rows
     block, n_part = conv.level_block[v], conv.level_parts[v]
     h0, w0 = conv.level_spectra[v], conv.level_inputs[v]
@@ -364,36 +383,38 @@ def _advance_level(conv, v, history, count, total_re, total_im):
 
 
 @njit(cache=True)
-def advance_far_field(conv, history, count):
-    """Compute every far block, of every level, whose inputs are stored (:func:`_advance_level`)."""
+def advance_far_field(conv, memory):
+    """Compute every far block, of every level, whose inputs are stored in ``memory``
+    (:data:`ConvolutionState`, :func:`_advance_level`)."""
     n_levels = conv.level_block.shape[0]
     if n_levels == 0:
         return
-    total_re, total_im = conv.total_re, conv.total_im
+    count, state = memory.count, memory.state
     for v in range(n_levels):
-        if count[0] >= conv.state[v] * conv.level_block[v] - conv.ahead:
-            _advance_level(conv, v, history, count, total_re, total_im)
+        if count[0] >= state[v] * conv.level_block[v] - conv.ahead:
+            _advance_level(conv, memory, v)
 
 
 @njit(cache=True)
-def restart_far_field(conv, history, count):
+def restart_far_field(conv, memory):
     """Recompute the far part from the stored history (at the start of a run, count = 1; or
     after the history was set by hand). The blocks a step can read are complete when the ring
     buffer holds ``(Q + 5) block + ahead`` samples of every level (:func:`history_rows`)."""
-    conv.inputs_re[:] = 0.0
-    conv.inputs_im[:] = 0.0
-    conv.values[:] = 0.0
+    count = memory.count
+    memory.inputs_re[:] = 0.0
+    memory.inputs_im[:] = 0.0
+    memory.values[:] = 0.0
     for v in range(conv.level_block.shape[0]):
         last = (count[0] + conv.ahead) // conv.level_block[v]
-        conv.state[v] = max(0, last - conv.level_parts[v] - 2)
-    advance_far_field(conv, history, count)
+        memory.state[v] = max(0, last - conv.level_parts[v] - 2)
+    advance_far_field(conv, memory)
 
 
 @njit(cache=True)
-def _far_part(conv, j_last, delta, out):
-    """Add the far part at ``t = t_J + delta``: each level's ``G`` interpolated linearly (exact,
-    see the module docstring)."""
-    values, output_rows, dt = conv.values, conv.output_rows, conv.time_step
+def _far_part(conv, values, j_last, delta, out):
+    """Add the far part at ``t = t_J + delta``: each level's ``G`` (``values``) interpolated
+    linearly (exact, see the module docstring)."""
+    output_rows, dt = conv.output_rows, conv.time_step
     n_levels, n_values = values.shape[0], values.shape[1]
     if n_levels == 0:
         return
@@ -487,19 +508,20 @@ def _last_sample(dt, count, t):
 
 
 @njit(cache=True)
-def memory_integral_kernel(conv, history, count, t, velocity, out):
+def memory_integral_kernel(conv, memory, t, velocity, out):
     """Compiled :meth:`ConvolutionMemory.integral` (near part directly, far part from ``G``);
-    writes ``mu`` (n,) into ``out``."""
+    writes ``mu`` (n,) into ``out``; memory the :data:`ConvolutionState`."""
     rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
+    history, count, values = memory.history, memory.count, memory.values
     out[:] = 0.0
     j_last, delta = _last_sample(dt, count, t)
     _recent_part(rows, cols, near, dt, history, j_last, delta, velocity, out)
     _history_part(rows, cols, near, dt, history, j_last, delta, out)
-    _far_part(conv, j_last, delta, out)
+    _far_part(conv, values, j_last, delta, out)
 
 
 @njit(cache=True)
-def history_cache_kernel(conv, history, count, t0, h, cache):
+def history_cache_kernel(conv, memory, t0, h, cache):
     """Once per attempted step [t0, t0 + h]: the near part's stored-history sum at the
     fractions 0, 1/3, 2/3, 1 of the step, ``cache`` (4, n). The samples do not change during
     the step, and that sum is a smooth function of the stage time (the kernel is continuous),
@@ -513,6 +535,7 @@ def history_cache_kernel(conv, history, count, t0, h, cache):
     The far part is not cached: its linear interpolation of ``G`` is exact and costs O(n).
     """
     rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
+    history, count = memory.history, memory.count
     j_last, delta = _last_sample(dt, count, t0)
     for k in range(4):
         cache[k, :] = 0.0
@@ -520,9 +543,10 @@ def history_cache_kernel(conv, history, count, t0, h, cache):
 
 
 @njit(cache=True)
-def memory_integral_cached(conv, history, count, t0, h, cache, t, velocity, out):
+def memory_integral_cached(conv, memory, t0, h, cache, t, velocity, out):
     """Memory integral at a stage time t in [t0, t0 + h] from the step's history cache."""
     rows, cols, near, dt = conv.rows, conv.cols, conv.near, conv.time_step
+    history, count, values = memory.history, memory.count, memory.values
     j_last, delta0 = _last_sample(dt, count, t0)
     s = (t - t0) / h if h > 0.0 else 0.0
     a, b = s - 1.0 / 3.0, s - 2.0 / 3.0
@@ -533,14 +557,15 @@ def memory_integral_cached(conv, history, count, t0, h, cache, t, velocity, out)
     for i in range(out.shape[0]):
         out[i] = l0 * cache[0, i] + l1 * cache[1, i] + l2 * cache[2, i] + l3 * cache[3, i]
     _recent_part(rows, cols, near, dt, history, j_last, delta0 + (t - t0), velocity, out)
-    _far_part(conv, j_last, delta0 + (t - t0), out)
+    _far_part(conv, values, j_last, delta0 + (t - t0), out)
 
 
 @njit(cache=True)
-def append_history_kernel(conv, history, count, t0, v0, a0, t1, v1, a1):
+def append_history_kernel(conv, memory, t0, v0, a0, t1, v1, a1):
     """Compiled :meth:`ConvolutionMemory.append_step` (Hermite cubic over the step), then the
     far part's blocks that the new samples complete (:func:`advance_far_field`)."""
     dt = conv.time_step
+    history, count = memory.history, memory.count
     capacity = history.shape[0]
     h = t1 - t0
     first = count[0]
@@ -557,4 +582,4 @@ def append_history_kernel(conv, history, count, t0, v0, a0, t1, v1, a1):
             history[row, i] = h00 * v0[i] + h10 * h * a0[i] + h01 * v1[i] + h11 * h * a1[i]
     if last + 1 > count[0]:
         count[0] = last + 1
-    advance_far_field(conv, history, count)
+    advance_far_field(conv, memory)

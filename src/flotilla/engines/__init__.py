@@ -1,0 +1,48 @@
+"""The engines that run a compiled model in the time domain, behind one registry.
+
+- ``reference`` (:mod:`.reference`): the numpy equations of motion
+  (``dynamics.equations.EquationsOfMotion``) with the Python integrator (``flotilla.integrate``),
+  one Python call per right-hand side; it alone runs a Python user force or MoorDyn.
+- ``compiled`` (:mod:`.compiled`): the numba kernels and stepping loop (``dynamics.compiled``,
+  ``dynamics.stepping``), no Python call per step.
+
+Both start from :func:`.common.start_model` (``simulation.start_from``) and
+``dynamics.equations.initial_state``, build the same results (:func:`.common.results_dataset`)
+and word their failures from one table (:mod:`.status`). :data:`ENGINES` maps each name to its
+run function; :func:`choose` resolves ``"auto"``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from . import compiled, reference
+from .common import Progress
+
+ENGINES: dict[str, Callable] = {"reference": reference.run, "compiled": compiled.run}
+"""Engine name -> run function ``run(model, progress=None) -> xarray.Dataset``."""
+
+ENGINE_NAMES = ("auto",) + tuple(ENGINES)
+
+
+def choose(model, engine: str = "auto") -> str:
+    """The engine that runs ``model``: ``engine``, or for "auto" the compiled one unless the model
+    has a Python user force or MoorDyn (which need the reference engine)."""
+    if engine not in ENGINE_NAMES:
+        raise ValueError(f"engine must be one of {ENGINE_NAMES}, got {engine!r}")
+    needs_python = model.user_force is not None or model.moordyn is not None
+    if engine == "compiled" and model.user_force is not None:
+        raise ValueError("the compiled engine cannot call a Python user force; use engine='reference'")
+    if engine == "compiled" and model.moordyn is not None:
+        raise ValueError("the compiled engine cannot call MoorDyn; use engine='reference'")
+    if engine == "auto":
+        return "reference" if needs_python else "compiled"
+    return engine
+
+
+def run(model, *, engine: str = "auto", progress: Callable[[Progress], None] | None = None):
+    """Run ``model`` with the chosen engine (:func:`choose`); the results dataset."""
+    return ENGINES[choose(model, engine)](model, progress=progress)
+
+
+__all__ = ["ENGINES", "ENGINE_NAMES", "Progress", "choose", "run"]

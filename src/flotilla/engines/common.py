@@ -1,0 +1,142 @@
+"""What both engines share: the start of a run (:func:`start_model`), the integrator's options
+from the model's settings, the output grid, and the results dataset built from a run's
+records (:func:`results_dataset`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..constraints.joints import joint_motion, violation_norms
+from ..conventions import euler_from_quaternion
+from ..dynamics.contacts import contact_outputs, events_table
+from ..dynamics.registry import FORCE_SOURCES
+from ..errors import ModelError
+from ..integrate import IntegrationOptions
+from ..kinematics import StateLayout
+from ..radiation.convolution import MAX_STEP_SAMPLES
+from ..results.dataset import build_dataset
+from ..statics.start import apply_start
+from ..waves.ramp import smooth_ramp
+from ..waves.wave_field import elevation
+
+
+@dataclass
+class Progress:
+    """Callback data: simulated time [s], duration [s], wall time of the stepping loop [s]."""
+
+    time: float
+    duration: float
+    wall_time: float
+
+
+def start_model(model):
+    """The model as its run starts: ``simulation.start_from`` applied (``statics.start``)."""
+    return apply_start(model)
+
+
+def integrator_options(model) -> IntegrationOptions:
+    """Integrator options from the model's settings and the radiation method's step limit."""
+    s = model.settings
+    limit = np.inf
+    if np.any(model.radiation.convolution_kernel):
+        limit = MAX_STEP_SAMPLES * model.radiation.time_step
+    max_step = min(s.max_step if s.max_step is not None else np.inf, limit, s.output_interval * 4)
+    if model.moordyn is not None:
+        max_step = min(max_step, model.moordyn.coupling_interval)
+        if s.integrator == "rk4" and s.time_step > model.moordyn.coupling_interval * (1 + 1e-9):
+            raise ModelError(f"simulation.time_step: {s.time_step} s is longer than moordyn.coupling_interval "
+                             f"({model.moordyn.coupling_interval} s)")
+    if s.integrator == "rk4":
+        if s.time_step > limit * (1 + 1e-9):
+            raise ModelError(f"simulation.time_step: {s.time_step} s is longer than the radiation convolution "
+                             f"allows ({limit:.3g} s = {MAX_STEP_SAMPLES} kernel steps of "
+                             f"{model.radiation.time_step} s); shorten it (rtol, atol and max_step do not apply to rk4)")
+        return IntegrationOptions(method="rk4", fixed_step=s.time_step, rtol=s.rtol, atol=s.atol)
+    return IntegrationOptions(method="rkv65", rtol=s.rtol, atol=s.atol, max_step=max_step)
+
+
+def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, forces: np.ndarray,
+                    tensions: np.ndarray, attributes: dict, joint_forces: np.ndarray | None = None,
+                    line_tensions: np.ndarray | None = None, line_names: tuple[str, ...] | None = None,
+                    event_log=()) -> xr.Dataset:
+    """The results dataset of a run from its output states (n_out, n_y) and force records.
+
+    ``joint_forces`` (n_out, n_joints, 6): the joints' reactions (zeros if None); the joints'
+    free coordinates and their rates are computed here from the states, and the largest constraint violation
+    at the outputs is recorded in the attributes ``joint_violation_max_m`` / ``_rad``.
+    ``event_log``: the run's events, rows (time, kind, object, value) (``dynamics.contacts``);
+    the hawsers' tensions (after the other lines in ``line_tension``, equal at both ends), the
+    fenders' forces and deflections are computed here from the output states.
+    """
+    settings = model.settings
+    layout = StateLayout(model.n_bodies, model.radiation.n_states)
+    n_out, n_bodies = y_out.shape[0], model.n_bodies
+    output_times = output_grid(settings)
+    q = y_out[:, layout.quaternion].reshape(n_out, n_bodies, 4)
+    motion = np.concatenate([y_out[:, layout.position].reshape(n_out, n_bodies, 3),
+                             euler_from_quaternion(q)], axis=2)
+    velocity = y_out[:, layout.velocity].reshape(n_out, n_bodies, 6)
+    eta = elevation(model.waves, output_times) * smooth_ramp(output_times, settings.ramp_duration)
+    joints = model.joints
+    if joint_forces is None:
+        joint_forces = np.zeros((n_out, joints.count, 6))
+    joint_coordinate = np.zeros((n_out, joints.count))
+    joint_rate = np.zeros((n_out, joints.count))
+    if joints.count:
+        violation = np.zeros(2)
+        for k in range(n_out):
+            kinematics = layout.kinematics(y_out[k])
+            joint_coordinate[k], joint_rate[k] = joint_motion(joints, kinematics)
+            np.maximum(violation, violation_norms(joints, kinematics), out=violation)
+        attributes = {**attributes, "joint_violation_max_m": float(violation[0]),
+                      "joint_violation_max_rad": float(violation[1])}
+    wall = attributes["integration_wall_time_s"]
+    attributes = {
+        "case_name": model.name,
+        "case_text": model.case_text,
+        "integrator": options.method,
+        "rtol": options.rtol,
+        "atol": float(np.max(options.atol)),
+        **attributes,
+        "radiation": model.radiation.method,
+        "radiation_states": int(model.radiation.n_states),
+        "radiation_convolved_entries": int(np.count_nonzero(np.any(model.radiation.convolution_kernel, axis=0))),
+        "radiation_cutoff_time_s": float(model.radiation.cutoff_time),
+        "radiation_kernel_time_step_s": float(model.radiation.time_step),
+        "real_time_factor": float(settings.duration / wall) if wall > 0 else float("inf"),
+    }
+    contacts = contact_outputs(model, layout, y_out, output_times, event_log)
+    line_names = model.catenaries.names if line_names is None else line_names
+    if line_tensions is None:
+        line_tensions = np.zeros((n_out, len(line_names), 2))
+    line_tensions = np.concatenate([np.reshape(line_tensions, (n_out, len(line_names), 2)),
+                                    np.repeat(contacts["hawser_tension"][:, :, None], 2, axis=2)], axis=1)
+    return build_dataset(time=output_times, body_names=model.body_names, motion=motion, velocity=velocity,
+                         wave_elevation=eta, connection_names=model.springs.names,
+                         connection_force=tensions, force=forces, sources=FORCE_SOURCES,
+                         attributes=attributes, joint_names=joints.names, joint_types=joints.type_names,
+                         joint_motion_units=joints.motion_units, joint_force=joint_forces,
+                         joint_motion=joint_coordinate, joint_velocity=joint_rate,
+                         line_names=tuple(line_names) + model.hawsers.names, line_tension=line_tensions,
+                         fender_names=model.fenders.names, fender_force=contacts["fender_force"],
+                         fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log))
+
+
+def output_grid(settings) -> np.ndarray:
+    """Output times [s]: every output_interval from 0 to the duration."""
+    n_out = int(np.floor(settings.duration / settings.output_interval + 1e-9)) + 1
+    return np.arange(n_out) * settings.output_interval
+
+
+def worst_body(model, y: np.ndarray) -> str | None:
+    """The body to blame for a failure at state y: the first with a non-finite velocity, else the
+    fastest."""
+    layout = StateLayout(model.n_bodies, model.radiation.n_states)
+    v = y[layout.velocity].reshape(model.n_bodies, 6)
+    bad = ~np.all(np.isfinite(v), axis=1)
+    if bad.any():
+        return model.body_names[int(np.argmax(bad))]
+    return model.body_names[int(np.argmax(np.abs(v).max(axis=1)))]

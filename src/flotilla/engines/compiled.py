@@ -1,0 +1,133 @@
+"""The compiled engine: packs the model (``dynamics.compiled.pack_model``) and its run state
+(``dynamics.compiled.new_run_state``), runs the numba stepping loop (``dynamics.stepping``) in
+chunks of simulated time (progress between chunks), turns status codes into messages
+(:mod:`.status`), and builds the same results dataset as the reference engine."""
+
+from __future__ import annotations
+
+import time as _time
+import warnings
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from ..dynamics import stepping
+from ..dynamics.compiled import breakdown_kernel, new_run_state, pack_model, rhs_kernel
+from ..dynamics.equations import initial_state
+from ..dynamics.registry import N_SOURCES
+from ..errors import SimulationError
+from ..integrate import METHODS
+from ..integrate.runge_kutta import initial_step
+from ..kinematics import StateLayout
+from ..radiation.convolution import restart_far_field
+from .common import Progress, integrator_options, output_grid, results_dataset, start_model
+from .status import message
+
+CHUNKS = 200
+"""Number of chunks a run is split into for progress reports."""
+
+
+def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Dataset:
+    """Run ``model`` with the compiled engine (see :func:`flotilla.simulate.simulate`)."""
+    model = start_model(model)
+    settings = model.settings
+    options = integrator_options(model)
+    tableau = METHODS[options.method]
+    adaptive = options.fixed_step is None
+    compiled = pack_model(model)
+    layout = StateLayout(model.n_bodies, model.radiation.n_states)
+    y, _ = initial_state(model)
+    s = new_run_state(model, compiled, y, max_step=options.max_step if adaptive else options.fixed_step,
+                      step=stepping.new_step_work(tableau.n_stages, layout.size))
+    restart_far_field(compiled.radiation.convolution, s.memory)
+    line_error = s.forces.catenary.error
+    rhs_kernel(0.0, s.y, compiled, s, s.f, False)
+    _raise_line_error(model, layout, s.y, line_error, 0.0)
+
+    output_times = output_grid(settings)
+    n_out = len(output_times)
+    outputs = stepping.Outputs(times=output_times, y=np.zeros((n_out, layout.size)),
+                               forces=np.zeros((n_out, model.n_bodies, 6, N_SOURCES)),
+                               tensions=np.zeros((n_out, model.springs.count)),
+                               lines=np.zeros((n_out, model.catenaries.count, 2)),
+                               reactions=np.zeros((n_out, model.joints.count, 6)))
+    outputs.y[0] = s.y
+    breakdown_kernel(0.0, s.y, compiled, s, outputs.forces[0], outputs.tensions[0], outputs.lines[0],
+                     outputs.reactions[0])
+    s.counters[:] = (0, 0, 1, 1)
+
+    if adaptive:
+        def rhs(t, state):
+            out = np.empty_like(state)
+            rhs_kernel(t, state, compiled, s, out, False)
+            return out
+        atol = float(np.max(options.atol))
+        h0, used = initial_step(rhs, 0.0, s.y, s.f, tableau.embedded_order, options.rtol, atol, options.max_step)
+        s.counters[2] += used
+        h0 = max(h0, options.min_step)
+        e = np.ascontiguousarray(tableau.e_float)
+        exponent = tableau.error_exponent
+    else:
+        h0 = options.fixed_step
+        e = np.zeros(tableau.n_stages)
+        exponent = 0.0
+    s.clock[:] = (0.0, h0)
+    method = stepping.Tableau(A=np.ascontiguousarray(tableau.A_float), b=np.ascontiguousarray(tableau.b_float),
+                              e=e, c=np.ascontiguousarray(tableau.c_float),
+                              beta=np.ascontiguousarray(tableau.dense_float), exponent=float(exponent),
+                              adaptive=adaptive)
+    duration = settings.duration
+    control = stepping.StepOptions(
+        rtol=float(options.rtol), atol=float(np.max(options.atol)),
+        max_step=float(options.max_step) if np.isfinite(options.max_step) else 1e300,
+        min_step=float(options.min_step), fixed_step=float(options.fixed_step or 0.0), t_end=float(duration),
+        max_steps=int(options.max_steps))
+    chunk = duration / CHUNKS
+
+    stepping.advance(compiled, s, method, control, 0.0, outputs)   # compiles (or loads) outside the timed loop
+    started = _time.perf_counter()
+    status = stepping.RUNNING
+    while status == stepping.RUNNING:
+        status = stepping.advance(compiled, s, method, control, min(duration, s.clock[0] + chunk), outputs)
+        if progress is not None:
+            progress(Progress(float(s.clock[0]), duration, _time.perf_counter() - started))
+    wall = _time.perf_counter() - started
+    if status == stepping.LINE_FAILED:
+        _raise_line_error(model, layout, s.y, line_error, float(s.clock[0]))
+    if status != stepping.FINISHED:
+        bad = int(s.bad_body[0])
+        rotation = s.work.rotation[bad] if status == stepping.CAPSIZED and bad >= 0 else None
+        raise SimulationError(message(status, min_step=options.min_step, max_steps=options.max_steps,
+                                      rotation=rotation),
+                              time=float(s.clock[0]), body=model.body_names[bad] if bad >= 0 else None)
+    attributes = {"engine": "compiled", "integrator_steps": int(s.counters[0]),
+                  "integrator_rejected_steps": int(s.counters[1]),
+                  "integrator_rhs_evaluations": int(s.counters[2]),
+                  "integration_wall_time_s": float(wall)}
+    if model.joints.count:   # the drift of one step, before it was projected away
+        attributes["joint_step_violation_max_m"] = float(s.joint_violation[0])
+        attributes["joint_step_violation_max_rad"] = float(s.joint_violation[1])
+    return results_dataset(model, options, outputs.y, outputs.forces, outputs.tensions, attributes,
+                           joint_forces=outputs.reactions, line_tensions=outputs.lines, event_log=_event_log(s))
+
+
+def _event_log(s) -> np.ndarray:
+    """The events the run recorded (rows time, kind, object, value; ``dynamics.contacts``)."""
+    recorded, dropped = s.events.count
+    if dropped:
+        warnings.warn(f"{recorded + dropped} events, only the first {recorded} are in the results", stacklevel=3)
+    return s.events.log[:recorded].copy()
+
+
+def _raise_line_error(model, layout: StateLayout, y: np.ndarray, line_error: np.ndarray, t: float) -> None:
+    """Turn a catenary failure recorded by the kernels into a SimulationError (which line, why)."""
+    if line_error[0] < 0:
+        return
+    from ..lines.catenary import LineError
+    from ..lines.catenary_force import raise_line_error
+    try:
+        raise_line_error(model.catenaries, layout.kinematics(y), int(line_error[0]), int(line_error[1]))
+    except LineError as exc:
+        body = model.body_names[int(model.catenaries.body[line_error[0]])]
+        raise SimulationError(str(exc), time=t, body=body) from None

@@ -1,0 +1,103 @@
+"""The reference engine: the numpy equations of motion
+(:class:`~flotilla.dynamics.equations.EquationsOfMotion`) advanced by the Python integrator
+(:func:`flotilla.integrate.integrate`), outputs recorded at a fixed interval by dense output
+(never by forcing steps), the state checked after every step."""
+
+from __future__ import annotations
+
+import time as _time
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from ..conventions import quaternion_to_matrix
+from ..dynamics.contacts import ContactEvents
+from ..dynamics.equations import EquationsOfMotion
+from ..dynamics.registry import N_SOURCES
+from ..dynamics.stepping import CAPSIZED, NOT_FINITE
+from ..dynamics.tilt import exceeds_tilt, watched_bodies
+from ..errors import IntegrationError, SimulationError
+from ..integrate import integrate
+from .common import Progress, integrator_options, output_grid, results_dataset, start_model, worst_body
+from .status import message
+
+
+def check_state(model, watched: np.ndarray, layout, t: float, y: np.ndarray) -> None:
+    """Raise :class:`SimulationError` if a body's state is not finite or a watched body
+    (``dynamics.tilt``) has tilted beyond the limit (the compiled loop's ``stepping._check``)."""
+    for body, name in enumerate(model.body_names):
+        block = np.concatenate([y[layout.position][3 * body:3 * body + 3],
+                                y[layout.velocity][6 * body:6 * body + 6]])
+        if not np.all(np.isfinite(block)):
+            raise SimulationError("its " + message(NOT_FINITE).removeprefix("the "), time=t, body=name)
+    if not watched.any():
+        return
+    rotation = quaternion_to_matrix(y[layout.quaternion].reshape(-1, 4))
+    for body, name in enumerate(model.body_names):
+        if watched[body] and exceeds_tilt(np.ascontiguousarray(rotation[body])):
+            raise SimulationError(message(CAPSIZED, rotation=rotation[body]), time=t, body=name)
+
+
+def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Dataset:
+    """Run ``model`` with the reference engine (see :func:`flotilla.simulate.simulate`)."""
+    model = start_model(model)
+    settings = model.settings
+    options = integrator_options(model)
+    equations = EquationsOfMotion(model, max_step=options.max_step if options.fixed_step is None
+                                  else options.fixed_step)
+    y0 = equations.initial_state()
+    equations.start_mooring(y0)
+    events = ContactEvents(model, equations.layout, equations.broken, y0) if equations.has_contacts else None
+    duration = settings.duration
+    output_times = output_grid(settings)
+    n_out = len(output_times)
+    watched = watched_bodies(model)
+
+    forces = np.zeros((n_out, model.n_bodies, 6, N_SOURCES))
+    tensions = np.zeros((n_out, model.springs.count))
+    reactions = np.zeros((n_out, model.joints.count, 6))
+    line_names = equations.line_names()
+    line_tensions = np.zeros((n_out, len(line_names), 2))
+    state = {"k": 0}
+    wall_start = _time.perf_counter()
+    layout = equations.layout
+
+    def on_step(t0, y0_, f0, t1, y1, f1):
+        check_state(model, watched, layout, t1, y1)
+        equations.accept_step(t0, y0_, f0, t1, y1, f1)
+        if progress is not None:
+            progress(Progress(t1, duration, _time.perf_counter() - wall_start))
+        return None
+
+    def on_output(t, y):
+        k = state["k"]
+        forces[k], tensions[k], reactions[k] = equations.force_breakdown(t, y, reactions=True)
+        line_tensions[k] = equations.line_tensions(y)
+        state["k"] = k + 1
+
+    def project(y):
+        if not equations.has_joints:
+            return EquationsOfMotion.normalise(y, layout)
+        return equations.project(y)
+
+    try:
+        result = integrate(equations, (0.0, duration), y0, output_times, options,
+                           on_step=on_step, project=project, on_output=on_output, events=events)
+    except IntegrationError as exc:
+        y_bad = getattr(exc, "state", None)
+        body = worst_body(model, y_bad) if y_bad is not None else None
+        raise SimulationError(str(exc), time=exc.time, body=body) from None
+    finally:
+        equations.close()
+
+    attributes = {"engine": "reference", "integrator_steps": int(result.n_steps),
+                  "integrator_rejected_steps": int(result.n_rejected),
+                  "integrator_rhs_evaluations": int(result.n_rhs),
+                  "integration_wall_time_s": float(result.wall_time)}
+    if model.joints.count:   # the drift of one step, before it was projected away
+        attributes["joint_step_violation_max_m"] = float(equations.step_violation[0])
+        attributes["joint_step_violation_max_rad"] = float(equations.step_violation[1])
+    return results_dataset(model, options, result.y, forces, tensions, attributes, joint_forces=reactions,
+                           line_tensions=line_tensions, line_names=line_names,
+                           event_log=events.log if events is not None else ())

@@ -1,0 +1,56 @@
+"""The force registry (``dynamics.registry``): the compiled sum calls every registered kernel in
+the registry's order, and on random states it equals the numpy references summed by source."""
+
+import ast
+import inspect
+import textwrap
+
+import numpy as np
+import pytest
+
+from flotilla.dynamics import registry
+from flotilla.dynamics.compiled import new_run_state, pack_model
+from flotilla.dynamics.equations import EquationsOfMotion, initial_state
+
+from support.cases import build_model, cuboid_case, random_state
+
+
+def test_compiled_sum_calls_every_kind_in_order():
+    source = textwrap.dedent(inspect.getsource(registry.accumulate_forces.py_func))
+    calls = [node.func for node in ast.walk(ast.parse(source)) if isinstance(node, ast.Call)]
+    names = [f.attr if isinstance(f, ast.Attribute) else f.id for f in calls]
+    kernels = [n for n in names if n.startswith("accumulate_")]
+    assert kernels == [kind.kernel.py_func.__name__ for kind in registry.FORCE_KINDS]
+    assert registry.ForceArrays._fields == tuple(kind.name for kind in registry.FORCE_KINDS)
+    assert all(kind.source in registry.FORCE_SOURCES for kind in registry.FORCE_KINDS)
+    assert registry.FORCE_SOURCES[registry.CONNECTIONS] == "connections"
+
+
+@pytest.fixture(scope="module")
+def model():
+    data = cuboid_case(waves={"type": "regular", "amplitude": 1.0, "frequency": 0.6, "direction": 150.0})
+    data["bodies"][0]["additional_damping"] = {"linear": [1e5, 2e5, 3e5, 1e7, 2e7, 3e7],
+                                               "quadratic": [1e4, 2e4, 3e4, 1e6, 2e6, 3e6]}
+    return build_model(data)
+
+
+def test_compiled_sum_matches_the_references(model):
+    rng = np.random.default_rng(7)
+    compiled = pack_model(model)
+    run = new_run_state(model, compiled, initial_state(model)[0], max_step=0.2)
+    equations = EquationsOfMotion(model)
+    for _ in range(10):
+        y = random_state(model, rng)
+        t = rng.uniform(70.0, 100.0)       # after the ramp, inside the excitation grid
+        kinematics = equations.layout.kinematics(y)
+        forces = np.zeros((model.n_bodies, 6, registry.N_SOURCES))
+        registry.accumulate_forces(compiled.forces, run.forces, t, np.ascontiguousarray(kinematics.position),
+                                   np.ascontiguousarray(kinematics.rotation),
+                                   np.ascontiguousarray(kinematics.velocity), forces)
+        reference = registry.reference_forces(model, t, kinematics, equations)
+        for source, value in reference.items():
+            column = forces[:, :, registry.FORCE_SOURCES.index(source)]
+            # the excitation is interpolated on a grid (tests/forces/test_excitation_grid.py)
+            tolerance = 1e-6 if source == "excitation" else 1e-12
+            np.testing.assert_allclose(column, value, rtol=0, atol=tolerance * np.abs(value).max())
+            assert np.abs(value).max() > 0.0, source
