@@ -19,20 +19,7 @@ from flotilla import errors
 
 SOURCE = Path(flotilla.__file__).resolve().parent
 
-PENDING: dict[str, str] = {
-    "radiation kernels cut off at": "RadiationWarning",
-    "hydrodynamics.infinite_frequency_added_mass is 'database'": "RadiationWarning",
-    "hydrodynamic database (": "RadiationWarning",
-    "body ": "MassBalanceWarning",
-    "waves: the ": "WaveSpectrumWarning",
-    "bodies[": "PlacementWarning",
-    ": MoorDyn's static initial condition did not converge": "MoorDynInitialConditionWarning",
-    "mooring line '": "MooringWarning",
-    "Capytaine dataset ": "HydroDataWarning",
-    " events, only the first ": "TruncatedResultsWarning",
-    "static equilibrium: the MoorDyn lines are left out": "LeftOutWarning",
-    "the frequency-domain model leaves out the MoorDyn lines": "LeftOutWarning",
-}
+PENDING: dict[str, str] = {}
 """Warnings still issued with another category: start of the message's first literal text ->
 the flotilla.errors class it is to use."""
 
@@ -98,7 +85,7 @@ def test_classes_derive_from_the_two_bases():
 def test_no_exception_or_warning_class_outside_errors():
     """Classes deriving from Exception or Warning are defined in flotilla.errors only (the ones
     listed here are still defined elsewhere and are to be imported from flotilla.errors)."""
-    still_elsewhere = {"LineError", "LineInputError", "MoorDynError", "PhysicsWarning"}
+    still_elsewhere: set[str] = set()
     found = set()
     for path in sorted(SOURCE.rglob("*.py")):
         if path.name == "errors.py":

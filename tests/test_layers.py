@@ -19,11 +19,6 @@ MAX_PARAMETERS = 12
 """The most parameters a compiled (numba) function may take: kernels take records
 (``dynamics.compiled.CompiledModel``, ``RunState``, the force kinds' namedtuples)."""
 
-PENDING = {"flotilla/lines/catenary.py": {"_newton", "solve_line"}}
-"""Compiled functions still over the limit, in a module being split by other work (the catenary
-solver's scalar arguments); remove them from here when it is done."""
-
-
 def _module_name(path: Path) -> str:
     parts = ("flotilla",) + path.relative_to(ROOT).with_suffix("").parts
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
@@ -148,7 +143,6 @@ def test_compiled_functions_take_at_most_twelve_parameters():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef) and _is_compiled(node):
                 count = len(node.args.args) + len(node.args.kwonlyargs)
-                pending = node.name in PENDING.get(str(path.relative_to(ROOT.parent)), ())
-                if count > MAX_PARAMETERS and not pending:
+                if count > MAX_PARAMETERS:
                     long.append(f"{path.relative_to(ROOT.parent)}:{node.lineno} {node.name} ({count})")
     assert not long, "compiled functions with more than 12 parameters:\n" + "\n".join(long)

@@ -105,7 +105,6 @@ def _rao_comparison(ds, model) -> str | None:
     """For a regular-wave run: RAOs from the last six periods beside the frequency domain."""
     from .analysis.harmonics import harmonic_amplitude
     from .frequency import response_amplitude_operators
-    from .case.schema import RegularWave
     waves = model.waves
     if len(waves.omega) != 1 or model.hydro_database is None or waves.amplitude[0] == 0:
         return None

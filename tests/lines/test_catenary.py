@@ -272,7 +272,7 @@ def _solve_many(count, lengths, weights, stiffnesses, loads, contact, friction, 
         X = 800.0 + 5.0 * math.sin(1e-3 * i)
         Z = 180.0 + 2.0 * math.cos(1.3e-3 * i)
         r = solve_line(X, Z, lengths, weights, stiffnesses, loads, contact, friction, 0.5,
-                       h if warm else 0.0, v, 1e-10, 100)
+                       (h if warm else 0.0, v), 1e-10, 100)
         h, v = r[0], r[1]
         iterations += r[7]
     return iterations

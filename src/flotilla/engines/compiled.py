@@ -16,7 +16,7 @@ from ..dynamics import stepping
 from ..dynamics.compiled import breakdown_kernel, new_run_state, pack_model, rhs_kernel
 from ..dynamics.equations import initial_state
 from ..dynamics.registry import N_SOURCES
-from ..errors import SimulationError
+from ..errors import SimulationError, TruncatedResultsWarning
 from ..integrate import METHODS
 from ..integrate.runge_kutta import initial_step
 from ..kinematics import StateLayout
@@ -116,7 +116,7 @@ def _event_log(s) -> np.ndarray:
     """The events the run recorded (rows time, kind, object, value; ``dynamics.contacts``)."""
     recorded, dropped = s.events.count
     if dropped:
-        warnings.warn(f"{recorded + dropped} events, only the first {recorded} are in the results", stacklevel=3)
+        warnings.warn(f"{recorded + dropped} events, only the first {recorded} are in the results", TruncatedResultsWarning, stacklevel=3)
     return s.events.log[:recorded].copy()
 
 

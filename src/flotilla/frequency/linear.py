@@ -31,7 +31,7 @@ import xarray as xr
 
 from ..conventions import DOF_NAMES, quaternion_from_matrix, quaternion_to_matrix, skew
 from ..kinematics import Kinematics
-from ..errors import ModelError
+from ..errors import LeftOutWarning, ModelError
 from ..forces.hydrostatic import hydrostatic_force
 from ..forces.springs import spring_force
 from ..lines.catenary_force import catenary_forces
@@ -210,7 +210,7 @@ class LinearSystem:
         if model.moordyn is not None:
             import warnings
             warnings.warn("the frequency-domain model leaves out the MoorDyn lines (they are not linearised); "
-                          "replace them by catenary lines or springs for RAOs", UserWarning, stacklevel=2)
+                          "replace them by catenary lines or springs for RAOs", LeftOutWarning, stacklevel=2)
         if model.joints.count == 0:
             return cls(_mass(model), stiffness_matrix(model), damping_matrix(model))
         K, B = joint_matrices(model)

@@ -32,7 +32,7 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 from .capytaine_layout import prepared, strings
 from .hydrostatics import gravity_stiffness
 
@@ -47,7 +47,7 @@ def _body_axis(da: xr.DataArray, body_names: list[str], label: str) -> xr.DataAr
             return da.isel(body=[names.index(b) for b in body_names])
     if da.sizes["body"] == len(body_names):
         warnings.warn(f"Capytaine dataset {label}: body names of '{da.name}' do not match the DOF "
-                      f"prefixes {body_names}; matched by position", stacklevel=4)
+                      f"prefixes {body_names}; matched by position", HydroDataWarning, stacklevel=4)
         return da
     return None
 
@@ -106,11 +106,11 @@ def read_reference_points(ds: xr.Dataset, body_names: list[str], label: str) -> 
             if np.any(np.isnan(points)):
                 bad = [b for b, p in zip(body_names, points) if np.any(np.isnan(p))]
                 warnings.warn(f"Capytaine dataset {label}: no rotation centre for bodies {bad}; "
-                              f"using (0, 0, 0)", stacklevel=3)
+                              f"using (0, 0, 0)", HydroDataWarning, stacklevel=3)
                 points = np.nan_to_num(points)
             return points
     warnings.warn(f"Capytaine dataset {label}: no 'rotation_center'; moments are assumed to be "
-                  f"about (0, 0, 0) for every body", stacklevel=3)
+                  f"about (0, 0, 0) for every body", HydroDataWarning, stacklevel=3)
     return np.zeros((len(body_names), 3))
 
 
@@ -145,7 +145,7 @@ def remove_gravity(ds: xr.Dataset, stiffness: np.ndarray, present: np.ndarray,
     cog = per_body_vector(ds, "center_of_mass", body_names, label)
     if cog is None or np.any(np.isnan(cog)):
         warnings.warn(f"Capytaine dataset {label}: no 'center_of_mass'; the gravity term of the "
-                      f"hydrostatic stiffness cannot be removed and the matrix is used as is",
+                      f"hydrostatic stiffness cannot be removed and the matrix is used as is", HydroDataWarning,
                       stacklevel=3)
         return stiffness, False
     inertia = None
@@ -164,7 +164,7 @@ def remove_gravity(ds: xr.Dataset, stiffness: np.ndarray, present: np.ndarray,
         if mass is None:
             if displaced_volume is None:
                 warnings.warn(f"Capytaine dataset {label}: mass of body {body!r} unknown; the gravity "
-                              f"term of its hydrostatic stiffness is kept", stacklevel=3)
+                              f"term of its hydrostatic stiffness is kept", HydroDataWarning, stacklevel=3)
                 continue
             mass = rho * displaced_volume[b]
         block = slice(6 * b, 6 * b + 6)

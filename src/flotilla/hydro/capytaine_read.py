@@ -47,7 +47,7 @@ import numpy as np
 import xarray as xr
 
 from ..conventions import DOF_NAMES, dof_index
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 from .capytaine_bodies import (from_attrs, per_body_vector, read_displaced_volume, read_reference_points,
                                remove_gravity)
 from .capytaine_layout import (CAPYTAINE_DOF_NAMES, DEFAULT_G, DEFAULT_RHO, FREQUENCY_DIMS,
@@ -168,7 +168,7 @@ def read_capytaine(source: str | os.PathLike | xr.Dataset, *,
     if absent and not is_flotilla:
         metadata["absent_dofs"] = absent
         warnings.warn(f"Capytaine dataset {label}: DOFs absent from the dataset get zero "
-                      f"coefficients: {absent}", stacklevel=2)
+                      f"coefficients: {absent}", HydroDataWarning, stacklevel=2)
 
     stiffness = None
     if "hydrostatic_stiffness" in ds.variables:
@@ -253,7 +253,7 @@ def _scalar(ds: xr.Dataset, name: str, default: float, label: str) -> float:
     """A scalar coordinate/variable (possibly a size-1 dimension) of the dataset."""
     if name not in ds.variables:
         if name in ("rho", "g"):
-            warnings.warn(f"Capytaine dataset {label}: no '{name}', assuming {default}", stacklevel=3)
+            warnings.warn(f"Capytaine dataset {label}: no '{name}', assuming {default}", HydroDataWarning, stacklevel=3)
         return float(default)
     values = np.unique(np.asarray(ds[name].values, dtype=float).ravel())
     if values.size != 1:
@@ -412,7 +412,7 @@ def _single_limit(matrices: np.ndarray, what: str, label: str) -> np.ndarray | N
     if len(matrices) == 0:
         return None
     if not np.all(np.isfinite(matrices[0])):
-        warnings.warn(f"Capytaine dataset {label}: added mass at {what} contains NaN; ignored",
+        warnings.warn(f"Capytaine dataset {label}: added mass at {what} contains NaN; ignored", HydroDataWarning,
                       stacklevel=3)
         return None
     return matrices[0].copy()

@@ -54,7 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 from .database import HydroDatabase
 from .hydrostatics import move_pressure_stiffness
 from .qtf import DIFFERENCE, SUM, QuadraticTransferFunction, qtf_from_entries
@@ -315,7 +315,7 @@ def _hydrostatics(case: Path, calculation: NemohCalculation, n: int):
             block = slice(6 * b, 6 * b + 6)
             if np.any(np.isnan(gravity_centres[b])) or np.isnan(volumes[b]):
                 warnings.warn(f"NEMOH case {case}: no Hydrostatics.dat for body {b + 1}; its "
-                              f"stiffness is taken as about its reference point", stacklevel=3)
+                              f"stiffness is taken as about its reference point", HydroDataWarning, stacklevel=3)
                 continue
             stiffness[block, block] = move_pressure_stiffness(
                 stiffness[block, block], volumes[b], gravity_centres[b], body.reference_point,
@@ -358,7 +358,7 @@ def read_nemoh(case: str | os.PathLike) -> HydroDatabase:
         raise HydroDataError(f"NEMOH input file {calculation.path}: {n_nemoh} DOFs but {len(forces)} forces")
     if n_nemoh < n:
         warnings.warn(f"NEMOH case {case}: only {n_nemoh} of {n} rigid modes computed; the others "
-                      f"have zero coefficients", stacklevel=2)
+                      f"have zero coefficients", HydroDataWarning, stacklevel=2)
     omega_m, added = _read_matrices(results / "CM.dat", n_nemoh)
     omega_a, damping_raw = _read_matrices(results / "CA.dat", n_nemoh)
     if len(omega_m) != len(omega_a) or not np.allclose(omega_m, omega_a):
@@ -370,7 +370,7 @@ def read_nemoh(case: str | os.PathLike) -> HydroDatabase:
     if calculation.frequency_count and calculation.frequency_count != len(omega_m):
         warnings.warn(f"NEMOH case {case}: Nemoh.cal asks for {calculation.frequency_count} "
                       f"frequencies but the results hold {len(omega_m)} "
-                      f"({omega_m[0]:.4g}-{omega_m[-1]:.4g} rad/s); the results are used", stacklevel=2)
+                      f"({omega_m[0]:.4g}-{omega_m[-1]:.4g} rad/s); the results are used", HydroDataWarning, stacklevel=2)
     omega = omega_m
     added_mass = np.zeros((len(omega), n, n))
     damping = np.zeros((len(omega), n, n))

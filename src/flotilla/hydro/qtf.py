@@ -36,7 +36,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..conventions import rigid_transform_matrix
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 
 __all__ = ["QuadraticTransferFunction", "MeanDriftCoefficients", "DIFFERENCE", "SUM",
            "qtf_from_entries", "mean_drift_from_entries", "merge_grid"]
@@ -456,7 +456,7 @@ def qtf_from_entries(kind: str, omega_1, omega_2, heading_1, heading_2, dof, val
         if np.any(both & mismatch):
             warnings.warn(f"QTF file {source}: both triangles are given and disagree "
                           f"(Q(w2, w1) != {'conj(Q(w1, w2))' if kind == DIFFERENCE else 'Q(w1, w2)'}); "
-                          f"the rows with omega_1 >= omega_2 are kept", stacklevel=3)
+                          f"the rows with omega_1 >= omega_2 are kept", HydroDataWarning, stacklevel=3)
     fill = mirrored_given & ~given
     values[fill] = mirrored[fill]
     available = given | mirrored_given

@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import HydroDataError
+from ..errors import HydroDataError, HydroDataWarning
 from .qtf import (DIFFERENCE, SUM, MeanDriftCoefficients, QuadraticTransferFunction,
                   mean_drift_from_entries, qtf_from_entries)
 from .wamit import read_wamit_out
@@ -125,11 +125,11 @@ def _context(path: Path, gravity: float | None, ulen: float | None, reference_po
         if out.gravity is not None:
             if gravity is not None and not np.isclose(gravity, out.gravity):
                 warnings.warn(f"WAMIT file {path}: gravity {gravity} replaced by the .out value "
-                              f"{out.gravity}", stacklevel=3)
+                              f"{out.gravity}", HydroDataWarning, stacklevel=3)
             g = out.gravity
         if out.ulen is not None:
             if ulen is not None and not np.isclose(ulen, out.ulen):
-                warnings.warn(f"WAMIT file {path}: ULEN {ulen} replaced by the .out value {out.ulen}",
+                warnings.warn(f"WAMIT file {path}: ULEN {ulen} replaced by the .out value {out.ulen}", HydroDataWarning,
                               stacklevel=3)
             length = out.ulen
         if out.bodies and points is None:
@@ -140,7 +140,7 @@ def _context(path: Path, gravity: float | None, ulen: float | None, reference_po
             points = np.array([body.origin for body in out.bodies])
     elif gravity is None:
         warnings.warn(f"WAMIT file {path}: no {out_path.name} and no gravity given; using "
-                      f"g = 9.81 m/s^2 to redimensionalise", stacklevel=3)
+                      f"g = 9.81 m/s^2 to redimensionalise", HydroDataWarning, stacklevel=3)
     if g <= 0 or length <= 0:
         raise HydroDataError(f"WAMIT file {path}: gravity ({g}) and ULEN ({length}) must be positive")
     n_out = None if out is None or not out.bodies else len(out.bodies)
@@ -155,7 +155,7 @@ def _modes(table: np.ndarray, column: int, path: Path) -> tuple[np.ndarray, np.n
     negative = mode < 0
     if np.any(negative):
         warnings.warn(f"WAMIT file {path}: {int(negative.sum())} rows with negative mode numbers "
-                      f"(e.g. {int(mode[negative][0])}) skipped", stacklevel=3)
+                      f"(e.g. {int(mode[negative][0])}) skipped", HydroDataWarning, stacklevel=3)
     if np.any(mode == 0):
         raise HydroDataError(f"WAMIT file {path}: mode number 0")
     keep = ~negative

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import FlotillaError
+from ..errors import LineError, LineInputError
 from .catenary_pieces import (  # noqa: F401  (re-exported)
     ON_SEABED, REGIME_NAMES, SLACK, SLACK_HANGING, SUSPENDED, TOUCHDOWN, _evaluate,
     _suspended_piece)
@@ -34,20 +34,6 @@ DEFAULT_MAX_ITERATIONS = 100
 DEFAULT_MAX_STRAIN = 0.5
 """A line is declared unable to reach when the anchor-fairlead distance exceeds
 ``L (1 + max_strain)``: a tension of ``max_strain EA``, far beyond any breaking load."""
-
-
-class LineError(FlotillaError):
-    """A mooring line that cannot be solved: it cannot reach its fairlead, the fairlead is
-    below the seabed, or the catenary iteration did not converge. Names the line."""
-
-    def __init__(self, message: str, *, line: str | None = None, status: int | None = None):
-        self.line = line
-        self.status = status
-        super().__init__(f"mooring line '{line}': {message}" if line is not None else message)
-
-
-class LineInputError(LineError, ValueError):
-    """Invalid line properties (non-positive length or stiffness, non-finite weight...)."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -217,7 +203,7 @@ def solve_catenary(horizontal_span: float, vertical_rise: float, length, weight,
     h0, v0 = (0.0, 0.0) if warm_start is None else (float(warm_start[0]), float(warm_start[1]))
     h, v, h_anchor, v_anchor, status, regime, grounded, iterations = solve_line(
         float(horizontal_span), float(vertical_rise), lengths, weights, stiffnesses, loads,
-        bool(seabed_contact), float(friction), float(max_strain), h0, v0, float(tolerance),
+        bool(seabed_contact), float(friction), float(max_strain), (float(h0), float(v0)), float(tolerance),
         int(max_iterations))
     if status != CONVERGED:
         raise LineError(status_message(status, horizontal_span, vertical_rise, float(lengths.sum()),

@@ -28,6 +28,7 @@ from typing import Sequence
 import numpy as np
 from numba import njit
 
+from ..errors import MooringWarning
 from ..kinematics import Kinematics
 from ..forces.point_loads import add_point_force, add_point_forces, place_point
 from .catenary import (
@@ -190,7 +191,7 @@ class CatenaryLineModel:
                 if line.seabed_contact and not contact:
                     warnings.warn(f"mooring line '{name}': its anchor is {height:.6g} m above the seabed; "
                                   f"the line is treated as suspended (it can rest on the seabed only "
-                                  f"from an anchor lying on it)", stacklevel=2)
+                                  f"from an anchor lying on it)", MooringWarning, stacklevel=2)
             names.append(name)
             body.append(int(line.body))
             fairlead.append(point_f)
@@ -261,7 +262,7 @@ def catenary_forces(model: CatenaryLineModel, kinematics: Kinematics,
         h, v, h_a, v_a, status, _, _, _ = solve_line(
             span[i], rise[i], model.length[a:b], model.weight[a:b], model.stiffness[a:b],
             model.joint_load[a:b], bool(model.on_seabed[i]), model.friction[i], model.max_strain,
-            guess[0], guess[1], model.tolerance, model.max_iterations)
+            (float(guess[0]), float(guess[1])), model.tolerance, model.max_iterations)
         if status != CONVERGED:
             raise LineError(status_message(status, span[i], rise[i], float(model.length[a:b].sum()),
                                            model.max_strain), line=model.names[i], status=status)
@@ -344,7 +345,7 @@ def solve_lines(lines, position, rotation, out, tension, warm_start, points):
         s1 = segment_start[i + 1]
         h, v, h_a, v_a, status, regime, grounded, iterations = solve_line(
             span, rise, length[s0:s1], weight[s0:s1], stiffness[s0:s1], joint_load[s0:s1],
-            on_seabed[i], friction[i], max_strain, warm_start[i, 0], warm_start[i, 1], tolerance,
+            on_seabed[i], friction[i], max_strain, (warm_start[i, 0], warm_start[i, 1]), tolerance,
             max_iterations)
         if status != 0:
             return i, status

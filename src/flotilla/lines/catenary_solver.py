@@ -170,9 +170,11 @@ def _initial_guess(X, Z, total_length, total_weight, stiffness, contact):
 
 
 @njit(cache=True)
-def _newton(X, Z, lengths, weights, stiffnesses, loads, contact, friction, horizontal, vertical,
-            tol, max_iterations, keep_positive):
-    """Damped Newton iteration on (H, V_F); returns H, V_F, converged, iterations."""
+def _newton(X, Z, segments, contact, friction, horizontal, vertical, tol, max_iterations, keep_positive):
+    """Damped Newton iteration on (H, V_F) from (horizontal, vertical) [N]; ``segments`` the
+    tuple (lengths, weights, stiffnesses, loads) of :func:`solve_line`; returns H, V_F,
+    converged, iterations."""
+    lengths, weights, stiffnesses, loads = segments
     r = _evaluate(horizontal, vertical, lengths, weights, stiffnesses, loads, contact, friction)
     ex = r[0] - X
     ez = r[1] - Z
@@ -220,15 +222,15 @@ def _newton(X, Z, lengths, weights, stiffnesses, loads, contact, friction, horiz
 
 
 @njit(cache=True)
-def solve_line(X, Z, lengths, weights, stiffnesses, loads, contact, friction, max_strain,
-               horizontal_guess, vertical_guess, tolerance, max_iterations):
+def solve_line(X, Z, lengths, weights, stiffnesses, loads, contact, friction, max_strain, guess, tolerance,
+               max_iterations):
     """Compiled solver of one line (see the module docstring).
 
     X [m] horizontal span (>= 0), Z [m] rise of the fairlead above the anchor; lengths,
     weights [N/m], stiffnesses [N], loads [N] per segment from the anchor (``loads[k]`` at the
     top joint of segment k, the last ignored); contact: the anchor is on the seabed and the
     line may rest on it; friction: seabed friction coefficient; max_strain: reach limit;
-    (horizontal_guess, vertical_guess): warm start, ignored unless ``horizontal_guess > 0``;
+    guess: the warm start (H, V_F) [N], a tuple, ignored unless its H > 0;
     tolerance: on the position, relative to the unstretched length.
 
     Returns H, V_F, H_A, V_A [N], status, regime, grounded length [m], iterations.
@@ -270,17 +272,17 @@ def solve_line(X, Z, lengths, weights, stiffnesses, loads, contact, friction, ma
             keep_positive = False       # a buoyant part may pull the fairlead upwards
     iterations = 0
     converged = False
-    h = horizontal_guess
-    v = vertical_guess
+    h, v = guess
+    segments = (lengths, weights, stiffnesses, loads)
     if h > 0.0 and math.isfinite(h) and math.isfinite(v):
         if keep_positive and v <= 0.0:
             v = 1e-3 * abs(total_weight)
-        h, v, converged, iterations = _newton(X, Z, lengths, weights, stiffnesses, loads, contact,
-                                              friction, h, v, tol, max_iterations, keep_positive)
+        h, v, converged, iterations = _newton(X, Z, segments, contact, friction, h, v, tol, max_iterations,
+                                              keep_positive)
     if not converged:
         h, v = _initial_guess(X, Z, total_length, total_weight, total_length / compliance, contact)
-        h, v, converged, more = _newton(X, Z, lengths, weights, stiffnesses, loads, contact,
-                                        friction, h, v, tol, max_iterations, keep_positive)
+        h, v, converged, more = _newton(X, Z, segments, contact, friction, h, v, tol, max_iterations,
+                                        keep_positive)
         iterations += more
     if not converged:
         return h, v, 0.0, 0.0, NOT_CONVERGED, SUSPENDED, 0.0, iterations

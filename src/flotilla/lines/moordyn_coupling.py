@@ -76,7 +76,7 @@ from pathlib import Path
 import numpy as np
 
 from ..kinematics import Kinematics
-from ..errors import FlotillaError
+from ..errors import MoorDynError, MoorDynInitialConditionWarning
 
 __all__ = [
     "MoorDynError",
@@ -86,11 +86,6 @@ __all__ = [
     "moordyn_angles",
     "moordyn_rotation_matrix",
 ]
-
-
-class MoorDynError(FlotillaError):
-    """MoorDyn could not read its input file, initialise, or advance: names the file and the
-    operation, and quotes MoorDyn's own messages when there are any."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -503,7 +498,7 @@ class MoorDynSystem:
                 f"{self.path}: MoorDyn's static initial condition did not converge ({detail}); "
                 f"the initial line loads are unreliable. Use more segments, or the dynamic-relaxation "
                 f"initial condition (option '1 ICgenDynamic'), or let the lines settle before "
-                f"the simulation starts", RuntimeWarning, stacklevel=2)
+                f"the simulation starts", MoorDynInitialConditionWarning, stacklevel=2)
         self._t0 = t0
         self._time = t0
         self._x = x

@@ -19,7 +19,8 @@ from ..case.schema import Body, CatenaryConnection, Case, RegularWave, SpectrumW
 from ..lines.catenary import LineSegment
 from ..lines.catenary_force import CatenaryLine, CatenaryLineModel
 from ..conventions import quaternion_from_euler
-from ..errors import CaseFileError, FlotillaError, HydroDataError, ModelError
+from ..errors import (CaseFileError, FlotillaError, HydroDataError, MassBalanceWarning, ModelError, PlacementWarning,
+                      RadiationWarning, WaveSpectrumWarning)
 from ..forces.damping import DampingModel
 from ..forces.excitation import ExcitationModel
 from ..forces.hydrostatic import HydrostaticModel
@@ -48,10 +49,6 @@ HORIZONTAL_OFFSET_WARNING = 1.0
 
 MASS_MISMATCH_WARNING = 0.02
 """Relative difference between body mass and displaced mass above which a warning is given."""
-
-
-class PhysicsWarning(UserWarning):
-    """Doubtful physics in a case (for example mass and displacement that do not match)."""
 
 
 # -- hydrodynamic database ----------------------------------------------------------------------
@@ -225,7 +222,7 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
     if error > hydro_settings.kernel_tolerance:
         warnings.warn(f"radiation kernels cut off at {cutoff:.1f} s rebuild B(w) only within "
                       f"{100 * error:.1f} % of its peak (target {100 * hydro_settings.kernel_tolerance:.1f} %); "
-                      "set hydrodynamics.radiation_cutoff_time longer", PhysicsWarning, stacklevel=2)
+                      "set hydrodynamics.radiation_cutoff_time longer", RadiationWarning, stacklevel=2)
     log.info("radiation kernels: cut-off time %.1f s, round-trip error of B %.2f %% of peak", cutoff, 100 * error)
     n_lag = int(round(cutoff / dt)) + 1
     time = np.arange(n_lag) * dt
@@ -236,7 +233,7 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
         if hydro_settings.infinite_frequency_added_mass == "database":
             warnings.warn("hydrodynamics.infinite_frequency_added_mass is 'database' but the database has no "
                           "infinite-frequency added mass; the value fitted from Ogilvie's relation is used",
-                          PhysicsWarning, stacklevel=3)
+                          RadiationWarning, stacklevel=3)
         log.info("infinite-frequency added mass fitted from Ogilvie's relation (not in the database)")
     else:
         scale = np.sqrt(np.outer(np.abs(np.diag(db.added_mass_infinite)), np.abs(np.diag(db.added_mass_infinite))))
@@ -297,7 +294,7 @@ def _check_damping_quality(db: HydroDatabase) -> None:
         listed = ", ".join(f"{db.omega[i]:.3g}" for i in rows[:8])
         warnings.warn(f"hydrodynamic database ({db.source}): negative diagonal radiation damping at "
                       f"{len(rows)} frequencies ({listed} rad/s): the BEM mesh is probably too coarse "
-                      "there; the radiation kernels include these values", PhysicsWarning, stacklevel=3)
+                      "there; the radiation kernels include these values", RadiationWarning, stacklevel=3)
 
 
 def _hydrostatics(case: Case, db: HydroDatabase | None, wet_index: dict[int, int]) -> HydrostaticModel:
@@ -331,7 +328,7 @@ def _hydrostatics(case: Case, db: HydroDatabase | None, wet_index: dict[int, int
                 f"body {body.name!r}: mass {body.mass:.6g} kg differs from the displaced mass "
                 f"rho V = {displaced_mass:.6g} kg by {100 * mismatch:.1f} % (> 2 %); the body is not "
                 f"in equilibrium at its given draft and will heave to a new mean position",
-                PhysicsWarning, stacklevel=2)
+                MassBalanceWarning, stacklevel=2)
         buoyancy = rho * g * volume
         cog = np.array(body.center_of_gravity)
         if db.center_of_buoyancy is not None:
@@ -385,7 +382,7 @@ def _build_waves(case: Case, db: HydroDatabase | None) -> WaveComponents:
         if lost > SPECTRUM_ENERGY_WARNING + default_loss:
             warnings.warn(f"waves: the {w.type} spectrum is truncated to {omega_min:.4g}-{omega_max:.4g} rad/s "
                           f"(the hydrodynamic database's range); {100 * lost:.2f} % of its energy is left out",
-                          PhysicsWarning, stacklevel=2)
+                          WaveSpectrumWarning, stacklevel=2)
         return components
     return still_water()
 
@@ -631,7 +628,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
                         f"reference point of database body {db.body_names[k]!r} at {db.reference_points[k].tolist()}; "
                         "with hydrodynamic interaction the case must place the bodies where the BEM did "
                         "(the excitation phases and the coupling belong to those positions)",
-                        PhysicsWarning, stacklevel=2)
+                        PlacementWarning, stacklevel=2)
         db = db.moved_to(cogs)
         if abs(db.water_density - env.water_density) > 1e-6 * env.water_density:
             raise CaseFileError("environment.water_density",

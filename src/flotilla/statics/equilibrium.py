@@ -51,7 +51,7 @@ from ..conventions import (DOF_NAMES, euler_from_rotation_matrix, quaternion_fro
                            quaternion_to_matrix, rotation_matrix_from_euler)
 from ..dynamics.equations import EquationsOfMotion
 from ..kinematics import Kinematics
-from ..errors import ModelError
+from ..errors import LeftOutWarning, ModelError
 
 log = logging.getLogger(__name__)
 
@@ -345,7 +345,7 @@ def find_equilibrium(model, start: np.ndarray | None = None, *, time: float = 0.
     """
     if model.moordyn is not None:
         warnings.warn("static equilibrium: the MoorDyn lines are left out (they exist only in a running "
-                      "simulation); replace them by catenary lines for the equilibrium", UserWarning, stacklevel=2)
+                      "simulation); replace them by catenary lines for the equilibrium", LeftOutWarning, stacklevel=2)
     forces = StaticForces(model, time)
     solver = _Solver(model, forces, tolerance)
     b = model.n_bodies
