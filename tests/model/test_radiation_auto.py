@@ -4,8 +4,9 @@ without interaction), convolution when bodies interact or when the fit leaves en
 convolution (its step limit then applies anyway and the extra states only add work:
 benchmarks/results.md, IEA 15 MW semi 2,600 against 3,800 times real time)."""
 
+import dataclasses
+
 import numpy as np
-import pytest
 
 from support.cases import build_model, cuboid_case
 from support.paths import find_shared, shared_data
@@ -35,14 +36,43 @@ def _semi(radiation):
     }
 
 
-def test_fit_that_leaves_entries_to_convolution_is_not_used():
-    """The IEA semi's fit leaves its surge/sway entries to the convolution: auto convolves all."""
-    shared_data("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi.1")
-    fitted = build_model(_semi("state_space"))
-    assert fitted.radiation.method == "state_space" and fitted.radiation.state_space.fallback.any()
-    model = build_model(_semi("auto"))
+def _leaving_surge_to_convolution(fit):
+    """A fit that, besides what it gives, leaves the surge diagonal to the convolution."""
+    def fit_with_fallback(*args, **kwargs):
+        system = fit(*args, **kwargs)
+        fallback = system.fallback.copy()
+        fallback[0, 0] = True
+        return dataclasses.replace(system, fallback=fallback)
+    return fit_with_fallback
+
+
+def test_fit_that_leaves_entries_to_convolution_is_not_used(monkeypatch):
+    """A realisation that leaves an entry to the convolution: state_space keeps it convolved,
+    auto convolves everything (the convolution's step limit would apply anyway)."""
+    from flotilla.radiation import state_space
+    monkeypatch.setattr(state_space, "fit_radiation", _leaving_surge_to_convolution(state_space.fit_radiation))
+    data = cuboid_case()
+    data["simulation"] = dict(data["simulation"], radiation="state_space")
+    fitted = build_model(data)
+    assert fitted.radiation.method == "state_space" and fitted.radiation.state_space.fallback[0, 0]
+    assert np.any(fitted.radiation.convolution_kernel[:, 0, 0])
+    assert not np.any(fitted.radiation.convolution_kernel[:, 1:, 1:])
+    data["simulation"] = dict(data["simulation"], radiation="auto")
+    model = build_model(data)
     assert model.radiation.method == "convolution" and model.radiation.state_space is None
     np.testing.assert_array_equal(model.radiation.convolution_kernel, fitted.radiation.kernel)
+
+
+def test_auto_follows_the_fit_of_the_iea_semi():
+    """On real WAMIT data, auto takes state space exactly when the fit realises every entry."""
+    shared_data("wamit-iea15-semi", "IEA-15-240-RWT-UMaineSemi")
+    fitted = build_model(_semi("state_space"))
+    model = build_model(_semi("auto"))
+    if fitted.radiation.state_space.fallback.any():
+        assert model.radiation.method == "convolution" and model.radiation.state_space is None
+    else:
+        assert model.radiation.method == "state_space"
+        assert not np.any(model.radiation.convolution_kernel)
 
 
 def test_interacting_bodies_use_convolution():
