@@ -1,19 +1,22 @@
 """Flotilla: time-domain simulation of interacting floating and fixed offshore bodies.
 
-Layering (each layer only imports the ones above it):
+Layers, bottom up (each imports only from the layers below it; ``docs/architecture.md``,
+checked by ``tests/test_layers.py``):
 
-- ``conventions``, ``errors``: units, axes, DOF order, rotations; the exception hierarchy.
-- ``hydro``: frequency-domain hydrodynamic databases (Capytaine, WAMIT, BEM runs).
-- ``waves``: incident wave fields (regular, spectra).
-- ``radiation``: retardation functions and the radiation memory force.
-- ``forces``: one module per force (hydrostatic, excitation, damping, springs, user).
+- ``conventions``, ``errors``, ``kinematics``, ``inertia``, ``cache``, ``integrate``: units, axes,
+  rotations; every exception and warning class; the state-vector layout and kinematics; the mass
+  matrix; the cache root; generic Runge-Kutta integrators.
+- ``hydro``, ``waves``, ``radiation``: hydrodynamic databases and QTFs (Capytaine, WAMIT, NEMOH,
+  BEM runs); wave fields and the second-order synthesis; retardation functions, convolution and
+  state-space realisation.
+- ``forces``, ``constraints``, ``lines``: one module per force; joints; catenary and MoorDyn lines.
 - ``case``: the YAML case file and its validation.
-- ``model``: the compiled, immutable model (flat arrays) built from a case.
-- ``dynamics``: rigid-body state layout and the equations of motion (right-hand side).
-- ``integrate``: ODE integrators (Runge-Kutta-Verner 6(5), RK4).
-- ``simulate``: orchestration of a time-domain run.
-- ``results``, ``frequency``, ``analysis``: outputs, frequency-domain solution, post-processing.
-- ``cli``: the ``flotilla`` command.
+- ``model``: the immutable model built from a case (at rest).
+- ``dynamics``: the equations of motion (reference and compiled), the force registry, stepping.
+- ``statics``, ``frequency``: static equilibrium and ``start_from``; the frequency domain.
+- ``engines``, ``simulate``: the reference and compiled engines behind one registry.
+- ``results``, ``analysis``, ``plotting``, ``examples``, ``vlfs``, ``cli``: outputs, post-processing,
+  plots, built-in cases, the ``flotilla`` command.
 """
 
 __version__ = "0.1.0"

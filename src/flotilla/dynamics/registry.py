@@ -26,7 +26,7 @@ How to add a force kind ``wind``:
    the reference, e.g. as ``tests/forces/test_springs.py``);
 2. register it here: one :class:`ForceKind` entry in :data:`FORCE_KINDS` and its call in
    :func:`accumulate_forces` (numba cannot loop over functions of different types, so the
-   compiled sum names each kernel; ``tests/test_layers.py`` checks that the two agree).
+   compiled sum names each kernel; ``tests/dynamics/test_registry.py`` checks that the two agree).
 
 Nothing else changes: both engines, the packing of the model and the run state follow the
 registry. Radiation (memory and state space) and the user force are sources with their own
