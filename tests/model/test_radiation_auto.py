@@ -1,8 +1,8 @@
 """``simulation.radiation: auto`` takes the faster method that meets the accuracy target
 (issue 5): state space when the fit realises every significant entry (one body or a few
 without interaction), convolution when bodies interact or when the fit leaves entries to the
-convolution (its step limit then applies anyway and the extra states only add work:
-benchmarks/results.md, IEA 15 MW semi 2,600 against 3,800 times real time)."""
+convolution (its step limit then applies anyway and the extra states only add work: see
+benchmarks/results.md)."""
 
 import dataclasses
 

@@ -202,7 +202,7 @@ def _radiation_kernel(db: HydroDatabase | None, n: int, dof_map: np.ndarray, hyd
     ``method = "state_space"``, their realisation (entries it cannot fit stay convolved). With
     ``automatic`` (``radiation: auto``) a realisation that leaves entries to the convolution is
     not used: the convolution's step limit then applies anyway, and the extra states only add
-    work (IEA 15 MW semi, three entries convolved: 2,600 against 3,800 times real time)."""
+    work (benchmarks/results.md measures both on the IEA 15 MW semi)."""
     dt = hydro_settings.kernel_time_step if hydro_settings else 0.05
     if db is None:
         return RadiationKernel(dt, np.zeros(1), np.zeros((1, n, n)), 0.0, np.zeros((n, n)), np.zeros((n, n)))
