@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import copy
 import os
 from pathlib import Path
@@ -33,15 +34,19 @@ def cuboid_case(**changes) -> dict:
 
 @contextlib.contextmanager
 def fit_lock(data: dict):
-    """Hold the test run's lock while a case that may fit a state-space realisation compiles,
-    so that xdist workers asking for the same fit make it once: the second waits and reads the
-    first's entry from the run's FLOTILLA_CACHE (tests/conftest.py)."""
+    """Hold the test run's lock of this case's hydrodynamics and bodies while a case that may fit
+    a state-space realisation compiles, so that xdist workers asking for the same fit make it
+    once: the second waits and reads the first's entry from the run's FLOTILLA_CACHE
+    (tests/conftest.py); workers compiling other cases do not wait."""
     radiation = (data.get("simulation") or {}).get("radiation", "auto")
     folder = os.environ.get(RUN_FOLDER_VARIABLE)
     if fcntl is None or folder is None or radiation == "convolution" or not data.get("hydrodynamics"):
         yield
         return
-    with open(Path(folder) / "state-space-fit.lock", "w") as handle:
+    # one lock per hydrodynamic set-up: only workers that would make the same fit wait for each other
+    key = hashlib.sha256(yaml.safe_dump([data.get("hydrodynamics"), data.get("bodies"), radiation],
+                                        sort_keys=True).encode()).hexdigest()[:16]
+    with open(Path(folder) / f"state-space-fit-{key}.lock", "w") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
         try:
             yield
