@@ -110,12 +110,13 @@ def _float(text: str) -> float:
         return float(text)
     except ValueError:
         fixed = text.replace("D", "E").replace("d", "E")
-        fixed = re.sub(r"(?<=\d)([-+]\d{3})$", r"E\1", fixed)
+        fixed = re.sub(r"(?<=\d)([-+]\d{2,3})$", r"E\1", fixed)
         return float(fixed)
 
 
-def _read_table(path: Path, min_columns: int, what: str) -> np.ndarray:
-    """Numeric rows of a WAMIT file (header/blank lines skipped), NaN-padded to equal length."""
+def _read_table(path: Path, min_columns: int, what: str, columns: tuple[int, ...] | None = None) -> np.ndarray:
+    """Numeric rows of a WAMIT file (header/blank lines skipped), NaN-padded to equal length;
+    each row with at least ``min_columns`` numbers, or with one of the counts ``columns``."""
     if not path.is_file():
         raise HydroDataError(f"WAMIT {what} file {path} does not exist")
     rows: list[list[float]] = []
@@ -133,6 +134,9 @@ def _read_table(path: Path, min_columns: int, what: str) -> np.ndarray:
                             f"WAMIT {what} file {path}, line {number}: not numeric: {line.strip()!r}"
                         ) from None
                     continue  # header line
+                if columns is not None and len(values) not in columns:
+                    raise HydroDataError(f"WAMIT {what} file {path}, line {number}: expected "
+                                         f"{' or '.join(map(str, columns))} columns, got {len(values)}")
                 if len(values) < min_columns:
                     raise HydroDataError(f"WAMIT {what} file {path}, line {number}: expected at least "
                                          f"{min_columns} columns, got {len(values)}")

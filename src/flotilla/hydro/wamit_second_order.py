@@ -42,7 +42,6 @@ when present, else the ``reference_points`` argument, else the origin), global a
 from __future__ import annotations
 
 import os
-import re
 import warnings
 from pathlib import Path
 
@@ -51,7 +50,7 @@ import numpy as np
 from ..errors import HydroDataError, HydroDataWarning
 from .qtf import (DIFFERENCE, SUM, MeanDriftCoefficients, QuadraticTransferFunction,
                   mean_drift_from_entries, qtf_from_entries)
-from .wamit import read_wamit_out
+from .wamit import _read_table, read_wamit_out
 
 __all__ = ["read_wamit_qtf", "read_wamit_mean_drift", "QTF_SUFFIXES", "MEAN_DRIFT_SUFFIXES"]
 
@@ -65,44 +64,14 @@ MEAN_DRIFT_SUFFIXES = {".7": "control_surface", ".8": "momentum", ".9": "pressur
 _ABSCISSAE = ("period", "frequency")
 
 
-def _number(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        fixed = text.replace("D", "E").replace("d", "E")
-        fixed = re.sub(r"(?<=\d)([-+]\d{2,3})$", r"E\1", fixed)
-        return float(fixed)
-
-
 def _read_rows(path: Path, columns: tuple[int, ...], what: str) -> np.ndarray:
     """Numeric rows of a WAMIT file, each with one of the allowed numbers of ``columns``
     (header lines before the data skipped); a (rows, max(columns)) array, NaN-padded."""
-    if not path.is_file():
-        raise HydroDataError(f"WAMIT {what} file {path} does not exist")
-    rows: list[list[float]] = []
+    table = _read_table(path, min(columns), what, columns=columns)
     width = max(columns)
-    try:
-        with path.open("r", errors="replace") as handle:
-            for number, line in enumerate(handle, start=1):
-                tokens = line.split()
-                if not tokens:
-                    continue
-                try:
-                    values = [_number(t) for t in tokens]
-                except ValueError:
-                    if rows:
-                        raise HydroDataError(f"WAMIT {what} file {path}, line {number}: not numeric: "
-                                             f"{line.strip()!r}") from None
-                    continue
-                if len(values) not in columns:
-                    raise HydroDataError(f"WAMIT {what} file {path}, line {number}: expected "
-                                         f"{' or '.join(map(str, columns))} columns, got {len(values)}")
-                rows.append(values + [np.nan] * (width - len(values)))
-    except OSError as error:
-        raise HydroDataError(f"cannot read WAMIT {what} file {path}: {error}") from None
-    if not rows:
-        raise HydroDataError(f"WAMIT {what} file {path} contains no data")
-    return np.array(rows, dtype=float)
+    if table.shape[1] < width:
+        table = np.hstack([table, np.full((table.shape[0], width - table.shape[1]), np.nan)])
+    return table
 
 
 def _frequencies(column: np.ndarray, abscissa: str, path: Path) -> np.ndarray:
