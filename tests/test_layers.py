@@ -132,7 +132,7 @@ def _is_compiled(node: ast.FunctionDef) -> bool:
     for decorator in node.decorator_list:
         target = decorator.func if isinstance(decorator, ast.Call) else decorator
         name = target.attr if isinstance(target, ast.Attribute) else getattr(target, "id", "")
-        if name in ("njit", "jit"):
+        if name in ("njit", "jit", "inner_kernel"):
             return True
     return False
 

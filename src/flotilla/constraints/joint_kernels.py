@@ -93,8 +93,9 @@ def _row(e, k):
     return (e[k, 0], e[k, 1], e[k, 2])
 
 
-# rows of the per-joint scratch array ``e`` (14, 3) filled by _ends (joints._Ends)
-X_A, X_B, P_A, P_B, A1, A2, A3, B1, B2, B3, V_A, W_A, V_B, W_B = range(14)
+# rows of the per-joint scratch array ``e`` (14, 3) filled by _ends (joints._Ends); numpy integers,
+# not Python ones: numba compiles a callee once per literal argument value (dynamics.compiled)
+X_A, X_B, P_A, P_B, A1, A2, A3, B1, B2, B3, V_A, W_A, V_B, W_B = (np.int64(k) for k in range(14))
 
 
 @njit(cache=True)

@@ -32,6 +32,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from ..jit import inner_kernel
 from ..constraints.joint_kernels import JointState, joint_reactions, joint_terms, rotate_quaternion, split_norms_kernel
 from .contacts import new_event_state
 from .dense_solve import lu_factor, lu_solve, pivoted_solve, schur_solve, structural_envelope
@@ -59,6 +60,13 @@ RadiationArrays = namedtuple("RadiationArrays", ["convolution", "has_convolution
 """The radiation memory in the compiled model: ``convolution``
 (``radiation.convolution.ConvolutionArrays``), ``has_convolution`` (False: no entry is
 convolved), ``state_space`` (:data:`StateSpaceArrays`)."""
+
+FROM_STEP_CACHE = np.True_
+"""``cached`` argument of :func:`rhs_kernel` inside a step: the convolution may use the step's
+history cache. Numpy booleans, not Python's ``True``/``False``: numba compiles a callee once per
+*literal* argument value, and a literal flag would compile the whole right-hand side three times."""
+CONVOLVE_DIRECTLY = np.False_
+"""``cached`` argument of :func:`rhs_kernel` outside a step (see :data:`FROM_STEP_CACHE`)."""
 
 CompiledModel = namedtuple("CompiledModel", ["n_bodies", "bodies", "forces", "joints", "radiation"])
 """The immutable compiled model (module docstring; :func:`pack_model`)."""
@@ -219,7 +227,7 @@ def _kinematics(b_count, y, position, rotation, velocity):
             velocity[b, i] = y[7 * b_count + 6 * b + i]
 
 
-@njit(cache=True)
+@inner_kernel
 def _sources(m, s, t, position, rotation, velocity, cached, forces):
     """Each force source into forces (B, 6, N_SOURCES) except radiation and the user force
     (``dynamics.registry.accumulate_forces``); the radiation memory into ``s.work.mu`` (6B,);
@@ -234,7 +242,7 @@ def _sources(m, s, t, position, rotation, velocity, cached, forces):
     _memory_source(conv, has_convolution, memory, step_cache, cache, t, velocity, cached, nu, mu)
 
 
-@njit(cache=True)
+@inner_kernel
 def _memory_source(conv, has_convolution, memory, step_cache, cache, t, velocity, cached, nu, mu):
     """The convolution's memory force mu (6B,) [N, N m] at t (zero without convolved entries);
     from the step's history cache (4, 6B) when ``cached`` and step_cache[0] > 0
@@ -314,7 +322,7 @@ def _fallback_solve(added_mass, mass, inertia, rotation, J, right, inertia_globa
             solution[k] = np.nan
 
 
-@njit(cache=True)
+@inner_kernel
 def _accelerations(m, s, position, rotation, velocity, applied, mu):
     """Solve (M_rb(S) + A_inf) nu' = applied + gyroscopic - mu into ``w.acceleration`` (6B,);
     applied (n,). With joints the augmented system of ``EquationsOfMotion._constrained``
@@ -401,7 +409,7 @@ def project_kernel(jt, b_count, y, weight, before, tolerance=1e-12, quadratic=1e
         y[7 * b_count + k] = nu[k] - correction[k]
 
 
-@njit(cache=True)
+@inner_kernel
 def project_model(m, y, before):
     """``EquationsOfMotion.project`` after the normalisation: y (normalised quaternions) moved
     onto the joints in place, mass-weighted with ``M_rb(S) + A_inf`` at y; before (2,) the
@@ -488,7 +496,7 @@ def breakdown_kernel(t, y, m, s, forces, tensions, line_tension, reactions):
         w.acceleration
     J, multipliers = w.J, w.multipliers
     _kinematics(b_count, y, position, rotation, velocity)
-    _sources(m, s, t, position, rotation, velocity, False, forces)
+    _sources(m, s, t, position, rotation, velocity, CONVOLVE_DIRECTLY, forces)
     _state_space_output(ss, y, 13 * b_count, mu)
     _applied(forces, user, applied)
     _accelerations(m, s, position, rotation, velocity, applied, mu)

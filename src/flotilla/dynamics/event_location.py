@@ -17,8 +17,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..jit import inner_kernel
 from ..integrate.events import MAX_ITERATIONS, RATE_STEP, ROOT_TOLERANCE
-from .compiled import _kinematics, project_model, rhs_kernel
+from .compiled import CONVOLVE_DIRECTLY, FROM_STEP_CACHE, _kinematics, project_model, rhs_kernel
 from .contacts import BREAK, contact_event_kernel, event_is_active, event_kind_kernel
 
 
@@ -39,7 +40,7 @@ def dense_state(y, h, k, beta, theta, delta, out):
         out[i] = y[i] + h * acc + blend * delta[i]
 
 
-@njit(cache=True)
+@inner_kernel
 def _values(m, s, state, g):
     """The event functions (m,) at the state vector ``state`` into g."""
     b_count = m.n_bodies
@@ -51,7 +52,7 @@ def _values(m, s, state, g):
     contact_event_kernel(hawsers, fenders, broken, position, rotation, velocity, g)
 
 
-@njit(cache=True)
+@inner_kernel
 def _values_at(m, s, h, beta, delta, theta, buffer, g):
     """The event functions at theta of the step of length h from s.y on its continuous
     extension (``buffer`` receives the state there)."""
@@ -59,7 +60,7 @@ def _values_at(m, s, h, beta, delta, theta, buffer, g):
     _values(m, s, buffer, g)
 
 
-@njit(cache=True)
+@inner_kernel
 def locate_events(m, s, t, h, beta):
     """The end time of the accepted step [t, t + h] from s.y: t + h, or the earliest event in
     it (module docstring); marks the events there in ``s.events.pending`` with their values in
@@ -147,12 +148,12 @@ def locate_events(m, s, t, h, beta):
     for i in range(n):
         raw_end[i] = y_new[i] - delta[i]
     t_event = t + theta * h
-    rhs_kernel(t_event, y_new, m, s, f_new, True)
+    rhs_kernel(t_event, y_new, m, s, f_new, FROM_STEP_CACHE)
     s.counters[2] += 1
     return t_event
 
 
-@njit(cache=True)
+@inner_kernel
 def fire_events(m, s, t, y, f):
     """Record and apply the pending events at (t, y); f(t, y) again after a break."""
     c, broken = s.events, s.forces.hawsers.broken
@@ -178,5 +179,5 @@ def fire_events(m, s, t, y, f):
             broken[obj] = True
             did_break = True
     if did_break:
-        rhs_kernel(t, y, m, s, f, False)
+        rhs_kernel(t, y, m, s, f, CONVOLVE_DIRECTLY)
         s.counters[2] += 1

@@ -20,9 +20,10 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from ..jit import inner_kernel
 from ..integrate.runge_kutta import FACTOR_MAX, FACTOR_MIN, SAFETY
 from ..radiation.convolution import append_history_kernel, history_cache_kernel
-from .compiled import breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
+from .compiled import FROM_STEP_CACHE, breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
 from .event_location import dense_state, fire_events, locate_events
 from .tilt import exceeds_tilt
 
@@ -68,7 +69,7 @@ def new_step_work(n_stages: int, n: int) -> StepWork:
                     before=np.zeros(2))
 
 
-@njit(cache=True)
+@inner_kernel
 def _check(m, s, y):
     """0 if the state is sound, else NOT_FINITE / CAPSIZED with the body in ``s.bad_body[0]``
     (the tilt of the watched bodies only: ``dynamics.tilt``)."""
@@ -101,7 +102,7 @@ def _normalise(y, b_count):
             y[j + i] /= norm
 
 
-@njit(cache=True, _nrt=False)
+@inner_kernel(_nrt=False)
 def _attempt(m, s, tableau, rtol, atol, t, h):
     """One attempted step [t, t + h] from (s.y, s.f): the stages into s.step.k (s + 1, n)
     (k[0] = f), the new state into s.step.y_new and the embedded error into s.step.err; returns
@@ -120,7 +121,7 @@ def _attempt(m, s, tableau, rtol, atol, t, h):
             for j in range(st):
                 acc += A[st, j] * k[j, i]
             y_stage[i] = y[i] + h * acc
-        rhs_kernel(t + c[st] * h, y_stage, m, s, k[st], True)
+        rhs_kernel(t + c[st] * h, y_stage, m, s, k[st], FROM_STEP_CACHE)
     for i in range(n):
         acc = 0.0
         ea = 0.0
@@ -227,7 +228,7 @@ def advance(m, s, tableau, options, t_stop, outputs):
         if status != 0:
             clock[0] = t_new
             return status
-        rhs_kernel(t_new, y_new, m, s, f_new, True)
+        rhs_kernel(t_new, y_new, m, s, f_new, FROM_STEP_CACHE)
         counters[2] += 1
         if line_error[0] >= 0:
             clock[0] = t_new

@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..dynamics import stepping
-from ..dynamics.compiled import breakdown_kernel, new_run_state, pack_model, rhs_kernel
+from ..dynamics.compiled import CONVOLVE_DIRECTLY, breakdown_kernel, new_run_state, pack_model, rhs_kernel
 from ..dynamics.equations import initial_state
 from ..dynamics.registry import N_SOURCES
 from ..errors import SimulationError, TruncatedResultsWarning
@@ -42,7 +42,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
                       step=stepping.new_step_work(tableau.n_stages, layout.size))
     restart_far_field(compiled.radiation.convolution, s.memory)
     line_error = s.forces.catenary.error
-    rhs_kernel(0.0, s.y, compiled, s, s.f, False)
+    rhs_kernel(0.0, s.y, compiled, s, s.f, CONVOLVE_DIRECTLY)
     _raise_line_error(model, layout, s.y, line_error, 0.0)
 
     output_times = output_grid(settings)
@@ -60,7 +60,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
     if adaptive:
         def rhs(t, state):
             out = np.empty_like(state)
-            rhs_kernel(t, state, compiled, s, out, False)
+            rhs_kernel(t, state, compiled, s, out, CONVOLVE_DIRECTLY)
             return out
         atol = float(np.max(options.atol))
         h0, used = initial_step(rhs, 0.0, s.y, s.f, tableau.embedded_order, options.rtol, atol, options.max_step)
