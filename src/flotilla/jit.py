@@ -20,10 +20,22 @@ compiles a callee once per literal argument *value*.
 
 from __future__ import annotations
 
-from typing import Callable
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable, Iterator
 
 from numba import njit
 from numba.core.registry import CPUDispatcher
+
+try:
+    import fcntl
+except ImportError:        # not POSIX: no lock, each process compiles for itself
+    fcntl = None
+
+LOCK_NAME = "flotilla-compile.lock"
+"""The lock file, in the folder where numba caches the entry kernels (:func:`compiling`)."""
 
 
 class InnerKernel(CPUDispatcher):
@@ -43,3 +55,34 @@ def inner_kernel(function: Callable | None = None, **options) -> Callable:
         dispatcher.__class__ = InnerKernel
         return dispatcher
     return compile_inner(function) if function is not None else compile_inner
+
+
+def _lock_path(dispatcher) -> Path:
+    """The lock file beside numba's cache of ``dispatcher`` (``NUMBA_CACHE_DIR``, or the
+    package's ``__pycache__``, or numba's user-wide fallback), else in the temporary folder."""
+    cache = getattr(dispatcher, "_cache", None)
+    folder = getattr(cache, "_cache_path", None)
+    if folder and os.access(folder, os.W_OK):
+        return Path(folder) / LOCK_NAME
+    return Path(tempfile.gettempdir()) / f"{LOCK_NAME}.{os.getuid() if hasattr(os, 'getuid') else 0}"
+
+
+@contextlib.contextmanager
+def compiling(*entries) -> Iterator[None]:
+    """Hold a lock, shared by every process of the machine that uses the same numba cache,
+    around the first calls of the entry kernels ``entries`` in this process: a process that finds
+    another one compiling them waits, then loads the machine code that one wrote to the cache,
+    instead of compiling it again beside it (parallel studies, test workers, a second command
+    started during a first one's compile). Nothing is held once they are compiled or loaded in
+    this process, nor where the platform has no ``fcntl``."""
+    if fcntl is None or all(entry.signatures for entry in entries):
+        yield
+        return
+    path = _lock_path(entries[0])
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as handle:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)

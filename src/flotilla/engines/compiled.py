@@ -19,6 +19,7 @@ from ..dynamics.registry import N_SOURCES
 from ..errors import SimulationError, TruncatedResultsWarning
 from ..integrate import METHODS
 from ..integrate.runge_kutta import initial_step
+from ..jit import compiling
 from ..kinematics import StateLayout
 from ..radiation.convolution import restart_far_field
 from .common import Progress, integrator_options, output_grid, results_dataset, start_model
@@ -34,58 +35,17 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
     settings = model.settings
     options = integrator_options(model)
     tableau = METHODS[options.method]
-    adaptive = options.fixed_step is None
     compiled = pack_model(model)
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
     y, _ = initial_state(model)
-    s = new_run_state(model, compiled, y, max_step=options.max_step if adaptive else options.fixed_step,
+    s = new_run_state(model, compiled, y, max_step=options.max_step if options.fixed_step is None else options.fixed_step,
                       step=stepping.new_step_work(tableau.n_stages, layout.size))
-    restart_far_field(compiled.radiation.convolution, s.memory)
+    # the first calls compile (or load) the kernels, outside the timed loop; one process at a time
+    with compiling(stepping.advance, rhs_kernel, breakdown_kernel, restart_far_field):
+        outputs, method, control = _start(model, compiled, s, layout, tableau, options)
     line_error = s.forces.catenary.error
-    rhs_kernel(0.0, s.y, compiled, s, s.f, CONVOLVE_DIRECTLY)
-    _raise_line_error(model, layout, s.y, line_error, 0.0)
-
-    output_times = output_grid(settings)
-    n_out = len(output_times)
-    outputs = stepping.Outputs(times=output_times, y=np.zeros((n_out, layout.size)),
-                               forces=np.zeros((n_out, model.n_bodies, 6, N_SOURCES)),
-                               tensions=np.zeros((n_out, model.springs.count)),
-                               lines=np.zeros((n_out, model.catenaries.count, 2)),
-                               reactions=np.zeros((n_out, model.joints.count, 6)))
-    outputs.y[0] = s.y
-    breakdown_kernel(0.0, s.y, compiled, s, outputs.forces[0], outputs.tensions[0], outputs.lines[0],
-                     outputs.reactions[0])
-    s.counters[:] = (0, 0, 1, 1)
-
-    if adaptive:
-        def rhs(t, state):
-            out = np.empty_like(state)
-            rhs_kernel(t, state, compiled, s, out, CONVOLVE_DIRECTLY)
-            return out
-        atol = float(np.max(options.atol))
-        h0, used = initial_step(rhs, 0.0, s.y, s.f, tableau.embedded_order, options.rtol, atol, options.max_step)
-        s.counters[2] += used
-        h0 = max(h0, options.min_step)
-        e = np.ascontiguousarray(tableau.e_float)
-        exponent = tableau.error_exponent
-    else:
-        h0 = options.fixed_step
-        e = np.zeros(tableau.n_stages)
-        exponent = 0.0
-    s.clock[:] = (0.0, h0)
-    method = stepping.Tableau(A=np.ascontiguousarray(tableau.A_float), b=np.ascontiguousarray(tableau.b_float),
-                              e=e, c=np.ascontiguousarray(tableau.c_float),
-                              beta=np.ascontiguousarray(tableau.dense_float), exponent=float(exponent),
-                              adaptive=adaptive)
     duration = settings.duration
-    control = stepping.StepOptions(
-        rtol=float(options.rtol), atol=float(np.max(options.atol)),
-        max_step=float(options.max_step) if np.isfinite(options.max_step) else 1e300,
-        min_step=float(options.min_step), fixed_step=float(options.fixed_step or 0.0), t_end=float(duration),
-        max_steps=int(options.max_steps))
     chunk = duration / CHUNKS
-
-    stepping.advance(compiled, s, method, control, 0.0, outputs)   # compiles (or loads) outside the timed loop
     started = _time.perf_counter()
     status = stepping.RUNNING
     while status == stepping.RUNNING:
@@ -110,6 +70,55 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
         attributes["joint_step_violation_max_rad"] = float(s.joint_violation[1])
     return results_dataset(model, options, outputs.y, outputs.forces, outputs.tensions, attributes,
                            joint_forces=outputs.reactions, line_tensions=outputs.lines, event_log=_event_log(s))
+
+
+def _start(model, compiled, s, layout: StateLayout, tableau, options):
+    """f(0), the outputs at t = 0, the first step size and the stepping records; the first call of
+    ``stepping.advance`` (to t = 0: nothing is integrated). Returns (outputs, tableau record,
+    step options)."""
+    settings = model.settings
+    adaptive = options.fixed_step is None
+    restart_far_field(compiled.radiation.convolution, s.memory)
+    rhs_kernel(0.0, s.y, compiled, s, s.f, CONVOLVE_DIRECTLY)
+    _raise_line_error(model, layout, s.y, s.forces.catenary.error, 0.0)
+    output_times = output_grid(settings)
+    n_out = len(output_times)
+    outputs = stepping.Outputs(times=output_times, y=np.zeros((n_out, layout.size)),
+                               forces=np.zeros((n_out, model.n_bodies, 6, N_SOURCES)),
+                               tensions=np.zeros((n_out, model.springs.count)),
+                               lines=np.zeros((n_out, model.catenaries.count, 2)),
+                               reactions=np.zeros((n_out, model.joints.count, 6)))
+    outputs.y[0] = s.y
+    breakdown_kernel(0.0, s.y, compiled, s, outputs.forces[0], outputs.tensions[0], outputs.lines[0],
+                     outputs.reactions[0])
+    s.counters[:] = (0, 0, 1, 1)
+    if adaptive:
+        def rhs(t, state):
+            out = np.empty_like(state)
+            rhs_kernel(t, state, compiled, s, out, CONVOLVE_DIRECTLY)
+            return out
+        atol = float(np.max(options.atol))
+        h0, used = initial_step(rhs, 0.0, s.y, s.f, tableau.embedded_order, options.rtol, atol, options.max_step)
+        s.counters[2] += used
+        h0 = max(h0, options.min_step)
+        e = np.ascontiguousarray(tableau.e_float)
+        exponent = tableau.error_exponent
+    else:
+        h0 = options.fixed_step
+        e = np.zeros(tableau.n_stages)
+        exponent = 0.0
+    s.clock[:] = (0.0, h0)
+    method = stepping.Tableau(A=np.ascontiguousarray(tableau.A_float), b=np.ascontiguousarray(tableau.b_float),
+                              e=e, c=np.ascontiguousarray(tableau.c_float),
+                              beta=np.ascontiguousarray(tableau.dense_float), exponent=float(exponent),
+                              adaptive=adaptive)
+    control = stepping.StepOptions(
+        rtol=float(options.rtol), atol=float(np.max(options.atol)),
+        max_step=float(options.max_step) if np.isfinite(options.max_step) else 1e300,
+        min_step=float(options.min_step), fixed_step=float(options.fixed_step or 0.0), t_end=float(settings.duration),
+        max_steps=int(options.max_steps))
+    stepping.advance(compiled, s, method, control, 0.0, outputs)
+    return outputs, method, control
 
 
 def _event_log(s) -> np.ndarray:
