@@ -2,6 +2,7 @@
 the registry's order, and on random states it equals the numpy references summed by source."""
 
 import ast
+import dataclasses
 import inspect
 import textwrap
 
@@ -9,6 +10,8 @@ import numpy as np
 import pytest
 
 from flotilla.dynamics import registry
+from flotilla.forces.excitation import ExcitationModel
+from flotilla.forces.second_order import SecondOrderLoads
 from flotilla.dynamics.compiled import new_run_state, pack_model
 from flotilla.dynamics.equations import EquationsOfMotion, initial_state
 
@@ -31,7 +34,15 @@ def model():
     data = cuboid_case(waves={"type": "regular", "amplitude": 1.0, "frequency": 0.6, "direction": 150.0})
     data["bodies"][0]["additional_damping"] = {"linear": [1e5, 2e5, 3e5, 1e7, 2e7, 3e7],
                                                "quadratic": [1e4, 2e4, 3e4, 1e6, 2e6, 3e6]}
-    return build_model(data)
+    model = build_model(data)
+    # second-order loads as given harmonics (the cuboid's database has no QTF): slow drift with a
+    # mean, and a sum-frequency series
+    rng = np.random.default_rng(11)
+    n = model.n_dofs
+    harmonics = lambda omega: ExcitationModel(omega, rng.normal(size=(len(omega), n)) + 1j * rng.normal(  # noqa: E731
+        size=(len(omega), n)), model.settings.ramp_duration)
+    loads = SecondOrderLoads(harmonics(np.array([0.0, 0.05, 0.13])), harmonics(np.array([1.1, 1.3])), {})
+    return dataclasses.replace(model, second_order=loads)
 
 
 def test_compiled_sum_matches_the_references(model):
@@ -51,6 +62,6 @@ def test_compiled_sum_matches_the_references(model):
         for source, value in reference.items():
             column = forces[:, :, registry.FORCE_SOURCES.index(source)]
             # the excitation is interpolated on a grid (tests/forces/test_excitation_grid.py)
-            tolerance = 1e-6 if source == "excitation" else 1e-12
+            tolerance = 1e-6 if source in ("excitation", "drift", "sum_frequency") else 1e-12
             np.testing.assert_allclose(column, value, rtol=0, atol=tolerance * np.abs(value).max())
             assert np.abs(value).max() > 0.0, source

@@ -73,6 +73,17 @@ class BEMSettings(Strict):
     cache_directory: str | None = None
 
 
+class SecondOrder(Strict):
+    """Second-order wave loads (``docs/case_file.md``): the mean and slowly varying drift
+    (``none``, ``mean``, ``newman`` or ``full_qtf``), the sum-frequency force, wave drift damping
+    and, where a source has several, which mean drift to use."""
+
+    drift: Literal["none", "mean", "newman", "full_qtf"] = "none"
+    sum_frequency: bool = False
+    wave_drift_damping: bool = False
+    mean_drift_source: Literal["pressure", "momentum", "control_surface", "far_field"] | None = None
+
+
 class Hydrodynamics(Strict):
     """Where the frequency-domain coefficients come from: exactly one of database, wamit, bem."""
 
@@ -84,6 +95,7 @@ class Hydrodynamics(Strict):
     kernel_time_step: PositiveFloat = 0.05
     kernel_tolerance: Annotated[float, Field(gt=0, lt=1), NotBoolean] = 0.01
     infinite_frequency_added_mass: Literal["fitted", "database"] = "fitted"
+    second_order: SecondOrder = SecondOrder()
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -566,11 +578,29 @@ class SpectrumWave(Strict):
     frequency_max: PositiveFloat | None = None
 
 
+class WaveComponentSpec(Strict):
+    """One linear wave component: amplitude [m], frequency [rad/s], direction [deg] (where it
+    goes, counter-clockwise from +x), phase [deg] of the elevation at the origin at t = 0."""
+
+    amplitude: NonNegativeFloat
+    frequency: PositiveFloat
+    direction: FiniteFloat = 180.0
+    phase: FiniteFloat = 0.0
+
+
+class ComponentsWave(Strict):
+    """A given list of linear components (a bichromatic sea, a discretised spectrum made
+    elsewhere, ...): ``eta = sum a cos(k . x - w t + phase)``."""
+
+    type: Literal["components"]
+    components: Annotated[list[WaveComponentSpec], Field(min_length=1)]
+
+
 class StillWater(Strict):
     type: Literal["none"]
 
 
-Waves = Annotated[Union[RegularWave, SpectrumWave, StillWater], Field(discriminator="type")]
+Waves = Annotated[Union[RegularWave, SpectrumWave, ComponentsWave, StillWater], Field(discriminator="type")]
 
 
 # -- simulation -------------------------------------------------------------------------------

@@ -36,8 +36,7 @@ from ..jit import inner_kernel
 from ..constraints.joint_kernels import JointState, joint_reactions, joint_terms, rotate_quaternion, split_norms_kernel
 from .contacts import new_event_state
 from .dense_solve import lu_factor, lu_solve, pivoted_solve, schur_solve, structural_envelope
-from .registry import (CONNECTIONS, DAMPING, EXCITATION, HYDROSTATIC, N_SOURCES, RADIATION, USER,
-                       accumulate_forces, new_force_states, pack_forces)
+from .registry import N_SOURCES, RADIATION, USER, accumulate_forces, new_force_states, pack_forces
 from .tilt import watched_bodies
 from ..inertia import mass_matrix_kernel
 from ..kinematics import StateLayout
@@ -433,8 +432,11 @@ def _applied(forces, user, applied):
     for b in range(user.shape[0]):
         for i in range(6):
             forces[b, i, USER] = user[b, i]
-            applied[6 * b + i] = (forces[b, i, HYDROSTATIC] + forces[b, i, EXCITATION] + forces[b, i, CONNECTIONS]
-                                  + forces[b, i, DAMPING] + user[b, i])
+            total = 0.0
+            for source in range(forces.shape[2]):
+                if source != RADIATION:
+                    total += forces[b, i, source]
+            applied[6 * b + i] = total
 
 
 @njit(cache=True, _nrt=False)

@@ -50,13 +50,15 @@ from ..lines.catenary_force import accumulate_catenary, catenary_forces
 from ..lines.catenary_force import new_state as new_catenary_state
 from ..lines.catenary_force import pack as pack_catenary
 
-FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user")
+FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user",
+                                   "drift", "sum_frequency")
 """Names of the force contributions in ``force(time, body, dof, source)``, in the order of the
 last axis of every force array (B, 6, N_SOURCES)."""
 
 N_SOURCES = len(FORCE_SOURCES)
-HYDROSTATIC, RADIATION, EXCITATION, CONNECTIONS, DAMPING, USER = (FORCE_SOURCES.index(name) for name in (
-    "hydrostatic", "radiation", "excitation", "connections", "damping", "user"))
+HYDROSTATIC, RADIATION, EXCITATION, CONNECTIONS, DAMPING, USER, DRIFT, SUM_FREQUENCY = (
+    FORCE_SOURCES.index(name) for name in ("hydrostatic", "radiation", "excitation", "connections", "damping", "user",
+                                           "drift", "sum_frequency"))
 """Indices of the sources in :data:`FORCE_SOURCES` (the only place they are written)."""
 
 
@@ -112,6 +114,18 @@ FORCE_KINDS: tuple[ForceKind, ...] = (
               lambda model: new_catenary_state(model.catenaries),
               lambda model, t, kinematics, run: catenary_forces(model.catenaries, kinematics, run.line_warm_start)[0],
               accumulate_catenary),
+    # second-order wave loads: series of harmonics like the first-order excitation, on its grid kernel
+    ForceKind("drift", "drift",
+              lambda model: excitation_grid.pack(model.second_order_loads.drift, model.settings.duration + 1.0),
+              lambda model: excitation_grid.new_state(model.second_order_loads.drift),
+              lambda model, t, kinematics, run: excitation_force(model.second_order_loads.drift, t).reshape(-1, 6),
+              excitation_grid.accumulate_excitation),
+    ForceKind("sum_frequency", "sum_frequency",
+              lambda model: excitation_grid.pack(model.second_order_loads.sum_frequency, model.settings.duration + 1.0),
+              lambda model: excitation_grid.new_state(model.second_order_loads.sum_frequency),
+              lambda model, t, kinematics, run: excitation_force(model.second_order_loads.sum_frequency,
+                                                                 t).reshape(-1, 6),
+              excitation_grid.accumulate_excitation),
 )
 """The registered force kinds, in the order they are summed (module docstring)."""
 
@@ -151,11 +165,14 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
     a_hydrostatic, a_excitation, a_springs, a_joints = arrays.hydrostatic, arrays.excitation, arrays.springs, \
         arrays.joints
     a_hawsers, a_fenders, a_damping, a_catenary = arrays.hawsers, arrays.fenders, arrays.damping, arrays.catenary
+    a_drift, a_sum_frequency = arrays.drift, arrays.sum_frequency
     s_hydrostatic, s_excitation, s_springs, s_joints = states.hydrostatic, states.excitation, states.springs, \
         states.joints
     s_hawsers, s_fenders, s_damping, s_catenary = states.hawsers, states.fenders, states.damping, states.catenary
+    s_drift, s_sum_frequency = states.drift, states.sum_frequency
     f_hydrostatic, f_excitation = forces[:, :, HYDROSTATIC], forces[:, :, EXCITATION]
     f_connections, f_damping = forces[:, :, CONNECTIONS], forces[:, :, DAMPING]
+    f_drift, f_sum_frequency = forces[:, :, DRIFT], forces[:, :, SUM_FREQUENCY]
     hydrostatic.accumulate_hydrostatic(a_hydrostatic, s_hydrostatic, t, position, rotation, velocity, f_hydrostatic)
     excitation_grid.accumulate_excitation(a_excitation, s_excitation, t, position, rotation, velocity, f_excitation)
     springs.accumulate_springs(a_springs, s_springs, t, position, rotation, velocity, f_connections)
@@ -164,3 +181,6 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
     fenders.accumulate_fenders(a_fenders, s_fenders, t, position, rotation, velocity, f_connections)
     damping.accumulate_damping(a_damping, s_damping, t, position, rotation, velocity, f_damping)
     accumulate_catenary(a_catenary, s_catenary, t, position, rotation, velocity, f_connections)
+    excitation_grid.accumulate_excitation(a_drift, s_drift, t, position, rotation, velocity, f_drift)
+    excitation_grid.accumulate_excitation(a_sum_frequency, s_sum_frequency, t, position, rotation, velocity,
+                                          f_sum_frequency)

@@ -106,6 +106,7 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
         "radiation_convolved_entries": int(np.count_nonzero(np.any(model.radiation.convolution_kernel, axis=0))),
         "radiation_cutoff_time_s": float(model.radiation.cutoff_time),
         "radiation_kernel_time_step_s": float(model.radiation.time_step),
+        **model.second_order_loads.attributes,
         "real_time_factor": float(settings.duration / wall) if wall > 0 else float("inf"),
     }
     contacts = contact_outputs(model, layout, y_out, output_times, event_log)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..case.load import LoadedCase, body_index
-from ..case.schema import Body, CatenaryConnection, Case, RegularWave, SpectrumWave, SpringConnection
+from ..case.schema import Body, CatenaryConnection, Case, ComponentsWave, RegularWave, SpectrumWave, SpringConnection
 from ..lines.catenary import LineSegment
 from ..lines.catenary_force import CatenaryLine, CatenaryLineModel
 from ..conventions import quaternion_from_euler
@@ -29,9 +29,11 @@ from ..hydro.database import HydroDatabase
 from ..hydro.interpolate import excitation_at
 from ..radiation import retardation
 from ..waves.spectra import spectrum_function
-from ..waves.wave_field import WaveComponents, irregular_wave, regular_wave, significant_band, still_water
+from ..waves.wave_field import (WaveComponents, given_components, irregular_wave, regular_wave, significant_band,
+                                still_water)
 from ..constraints.joints import JointModel
 from .model import Model, RadiationKernel, SimulationSettings
+from .second_order_case import BodyPlacement, compile_second_order
 from .moordyn_case import compile_moordyn
 from .contact_case import compile_fenders, compile_hawsers
 
@@ -355,6 +357,10 @@ def _build_waves(case: Case, db: HydroDatabase | None) -> WaveComponents:
     if isinstance(w, RegularWave):
         return regular_wave(w.amplitude, w.omega, np.radians(w.direction), np.radians(w.phase),
                             depth=env.depth, g=env.gravity)
+    if isinstance(w, ComponentsWave):
+        return given_components([c.amplitude for c in w.components], [c.frequency for c in w.components],
+                                np.radians([c.direction for c in w.components]),
+                                np.radians([c.phase for c in w.components]), depth=env.depth, g=env.gravity)
     if isinstance(w, SpectrumWave):
         omega_min, omega_max = w.frequency_min, w.frequency_max
         if db is not None:
@@ -646,6 +652,10 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
     # cheap checks first (waves inside the database, springs), then the kernels
     waves = _waves(case, db)
     excitation = _excitation(case, db, waves, dof_map, n)
+    placement = (BodyPlacement(indices, cogs, offsets if isolated else np.zeros_like(offsets), dof_map)
+                 if db is not None else None)
+    second_order = compile_second_order(loaded, waves, placement,
+                                        db_source.reference_points if db is not None else None, n)
     springs = _springs(case, names)
     catenaries = _catenaries(case, names)
     moordyn = compile_moordyn(loaded, names)
@@ -682,7 +692,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
         water_depth=case.environment.depth,
         hydrostatics=hydrostatics, radiation=radiation, excitation=excitation, waves=waves,
         damping=DampingModel(linear, quadratic), springs=springs, catenaries=catenaries, moordyn=moordyn,
-        hawsers=hawsers, fenders=fenders,
+        hawsers=hawsers, fenders=fenders, second_order=second_order,
         settings=settings,
         hydro_database=_embed_database(db, n_bodies, wet) if db is not None else None,
         case_text=loaded.text,

@@ -23,6 +23,7 @@ from ..forces.springs import SpringModel
 from ..lines.catenary_force import CatenaryLineModel
 from ..hydro.database import HydroDatabase
 from ..inertia import mass_matrix
+from ..forces.second_order import SecondOrderLoads
 from ..waves.wave_field import WaveComponents
 
 
@@ -129,6 +130,17 @@ class Model:
 
     fenders: FenderModel = field(default_factory=lambda: _no_connections()[1])
     """Fenders (``forces.fenders``)."""
+
+    second_order: SecondOrderLoads | None = None
+    """The second-order wave loads (``forces.second_order``; ``model.second_order_case``); None:
+    none (:attr:`second_order_loads` gives an empty one)."""
+
+    @property
+    def second_order_loads(self) -> SecondOrderLoads:
+        """:attr:`second_order`, or no second-order load when it is None."""
+        if self.second_order is None:
+            return SecondOrderLoads.none(self.n_dofs, self.settings.ramp_duration)
+        return self.second_order
 
     @property
     def n_bodies(self) -> int:

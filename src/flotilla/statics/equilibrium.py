@@ -1,10 +1,11 @@
 """Static equilibrium: the mean position of all bodies in still water, and the stiffness there.
 
 The static force of a model is the reference engine's own ``EquationsOfMotion.applied_forces`` at
-zero velocity, with the zero-mean first-order wave excitation left out (``DYNAMIC_SOURCES``):
+zero velocity, with the zero-mean wave loads left out (``DYNAMIC_SOURCES``):
 hydrostatics (buoyancy minus weight and the restoring), every connection (springs, catenary
-lines, joint springs, and whatever else ``applied_forces`` puts into ``connections``), and the
-user force at ``time`` (default 0). No force is re-implemented here. MoorDyn lines are not part
+lines, joint springs, and whatever else ``applied_forces`` puts into ``connections``), the mean
+second-order drift of the case's sea (``forces.second_order``: the mean offset in a sea state;
+zero without ``hydrodynamics.second_order``) and the user force at ``time`` (default 0). No force is re-implemented here. MoorDyn lines are not part
 of it (they only exist inside a running simulation): a warning says so.
 
 Unknowns: per body the CoG position and a small rotation vector (global axes) applied exactly to
@@ -55,8 +56,9 @@ from ..errors import LeftOutWarning, ModelError
 
 log = logging.getLogger(__name__)
 
-DYNAMIC_SOURCES: tuple[str, ...] = ("excitation",)
-"""Sources of ``applied_forces`` left out of the static force (first-order waves: zero mean)."""
+DYNAMIC_SOURCES: tuple[str, ...] = ("excitation", "drift", "sum_frequency")
+"""Sources of ``applied_forces`` left out of the static force: the first-order waves and the
+sum-frequency force (zero mean) and the drift at one instant, replaced by its mean."""
 
 TRANSLATION_STEP = 1e-4
 ROTATION_STEP = 1e-6
@@ -84,6 +86,7 @@ class StaticForces:
         self.n_bodies = model.n_bodies
         self.has_joints = model.joints.count > 0
         self._zero = np.zeros((model.n_bodies, 6))
+        self._mean_drift = model.second_order_loads.mean_drift().reshape(model.n_bodies, 6)
 
     def kinematics(self, position: np.ndarray, quaternion: np.ndarray) -> Kinematics:
         return Kinematics(np.asarray(position, dtype=float), quaternion_to_matrix(quaternion), self._zero)
@@ -91,7 +94,9 @@ class StaticForces:
     def by_source(self, position: np.ndarray, quaternion: np.ndarray) -> dict[str, np.ndarray]:
         """Static force of each source (B, 6) [N, N m] about the CoGs, global axes."""
         forces = self.equations.applied_forces(self.time, self.kinematics(position, quaternion))
-        return {name: value for name, value in forces.items() if name not in DYNAMIC_SOURCES}
+        static = {name: value for name, value in forces.items() if name not in DYNAMIC_SOURCES}
+        static["drift"] = self._mean_drift
+        return static
 
     def constraints(self, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Joint Jacobian J (m, 6B) and violation phi (m,)."""

@@ -160,6 +160,17 @@ def regular_wave(amplitude: float, omega: float, direction: float, phase: float 
                           direction=[direction], wavenumber=[k])
 
 
+def given_components(amplitude, omega, direction, phase, depth: float = np.inf, g: float = 9.81) -> WaveComponents:
+    """A sea of given components (arrays of equal length): amplitudes [m], frequencies [rad/s],
+    directions [rad] (where each goes, ccw from +x), phases [rad] at the origin at t = 0; the
+    wavenumbers from the dispersion relation at ``depth`` [m] (``numpy.inf``: deep water)."""
+    omega = np.array(omega, dtype=float, ndmin=1)
+    if np.any(~(omega > 0.0)):
+        raise ValueError(f"frequencies must be positive, got {omega.tolist()}")
+    k = np.array([_wavenumber(w, depth, g) for w in omega])
+    return WaveComponents(omega=omega, amplitude=amplitude, phase=phase, direction=direction, wavenumber=k)
+
+
 def significant_band(spectrum: Callable[[np.ndarray], np.ndarray] | np.ndarray,
                      omega_grid: np.ndarray, fraction: float = 0.999) -> SpectralBand:
     """Narrowest level-set band of a spectrum holding ``fraction`` of its m0 on a grid.

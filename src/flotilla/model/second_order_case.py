@@ -1,0 +1,204 @@
+"""The case's ``hydrodynamics.second_order``: which data, which model, and the harmonics of the
+second-order loads for the case's sea (``forces.second_order``).
+
+Data: WAMIT's files beside ``hydrodynamics.wamit`` (the same path prefix). The mean drift
+coefficients come from ``mean_drift_source`` (``pressure`` ``.9``, ``momentum`` ``.8`` (surge,
+sway, yaw only), ``control_surface`` ``.7``); by default from the first of ``.9``, ``.7``, ``.8``
+that exists, else from the frequency diagonal of the difference QTF. The difference QTF is the
+first of ``.12d``, ``.11d``, ``.10d`` (``.12``: the indirect method's total QTF; ``.10``: its
+quadratic part alone, with a warning), the sum QTF the first of ``.12s``, ``.11s``, ``.10s``. Every
+missing file, frequency pair or heading stops the compilation with a message naming
+``hydrodynamics.second_order`` and the file.
+
+Not yet available (a clear error, not a silent zero): wave drift damping, the far-field
+(Kochin) mean drift of Capytaine databases, second-order data of Capytaine or NEMOH databases.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..case.load import CaseFileError, LoadedCase
+from ..errors import FlotillaError, HydroDataWarning
+from ..forces.second_order import (SecondOrderLoads, difference_harmonics, drift_transfer, harmonics_model,
+                                   mean_harmonic, sum_harmonics, translation_phase)
+from ..waves.wave_field import WaveComponents
+
+FIELD = "hydrodynamics.second_order"
+MEAN_DRIFT_FILES = {"pressure": ".9", "control_surface": ".7", "momentum": ".8"}
+"""WAMIT's mean drift file of each ``mean_drift_source``, in the default order of preference."""
+DIFFERENCE_QTF_FILES = (".12d", ".11d", ".10d")
+SUM_QTF_FILES = (".12s", ".11s", ".10s")
+
+
+class BodyPlacement:
+    """Where each of the model's wet bodies takes its second-order data from: ``database_index``
+    (k,) its body in the database, ``points`` (k, 3) [m] its CoG, ``offsets`` (k, 2) [m] the
+    horizontal shift of a reused database body (zeros with interaction), ``dof_map`` (6k,) its
+    DOFs in the model."""
+
+    def __init__(self, database_index, points, offsets, dof_map):
+        self.database_index = np.asarray(database_index, dtype=int)
+        self.points = np.asarray(points, dtype=float)
+        self.offsets = np.asarray(offsets, dtype=float)
+        self.dof_map = np.asarray(dof_map, dtype=int)
+
+
+def _first(prefix: Path, suffixes) -> Path | None:
+    for suffix in suffixes:
+        path = Path(str(prefix) + suffix)
+        if path.exists():
+            return path
+    return None
+
+
+def _fail(message: str, field: str = FIELD):
+    raise CaseFileError(field, message, show_value=False)
+
+
+def _check_supported(settings, hydro) -> None:
+    if settings.wave_drift_damping:
+        _fail("wave drift damping is not available yet; set it to false", f"{FIELD}.wave_drift_damping")
+    if settings.mean_drift_source == "far_field":
+        _fail("the far-field (Kochin) mean drift is not available yet; give 'pressure', 'momentum' or "
+              "'control_surface' with WAMIT data", f"{FIELD}.mean_drift_source")
+    if hydro.wamit is None:
+        given = "database" if hydro.database is not None else "bem"
+        _fail(f"second-order loads need WAMIT second-order output beside 'hydrodynamics.wamit' (.7/.8/.9, "
+              f".12d/.12s, ...); the 'hydrodynamics.{given}' source has no second-order data in this version")
+
+
+def _mean_drift_file(prefix: Path, source: str | None) -> Path | None:
+    if source is not None:
+        path = Path(str(prefix) + MEAN_DRIFT_FILES[source])
+        if not path.exists():
+            _fail(f"mean_drift_source {source!r} needs the WAMIT file {str(path)!r}, which does not exist",
+                  f"{FIELD}.mean_drift_source")
+        return path
+    return _first(prefix, MEAN_DRIFT_FILES.values())
+
+
+def _read(reader, path: Path, env, points):
+    try:
+        return reader(path, water_density=env.water_density, gravity=env.gravity, reference_points=points)
+    except FlotillaError as exc:
+        _fail(f"{path}: {exc}")
+
+
+def _per_body(data, placement: BodyPlacement, select):
+    """``select(moved)`` for each wet body, moments about its CoG: (..., 6) blocks stacked
+    along the last axis (..., 6k)."""
+    blocks = []
+    for k, index in enumerate(placement.database_index):
+        n_bodies = len(data.body_names)
+        if index >= n_bodies:
+            _fail(f"{data.source} has {n_bodies} bodies; the model's wet body {k} maps to database body {index}")
+        points = data.reference_points.copy()
+        points[index] = placement.points[k] - np.r_[placement.offsets[k], 0.0]
+        moved = data.moved_to(points)
+        blocks.append(select(moved)[..., 6 * index:6 * index + 6])
+    return np.concatenate(blocks, axis=-1)
+
+
+def _shifted(transfer: np.ndarray, waves: WaveComponents, placement: BodyPlacement, kind: str) -> np.ndarray:
+    """The transfer matrices (n, n, 6k) of reused database bodies moved by their offsets."""
+    out = transfer.copy()
+    for k, offset in enumerate(placement.offsets):
+        if np.any(offset != 0.0):
+            out[:, :, 6 * k:6 * k + 6] *= translation_phase(waves.wavenumber, waves.direction, offset, kind)[..., None]
+    return out
+
+
+def _covered(call, path):
+    try:
+        return call()
+    except FlotillaError as exc:
+        _fail(f"{exc} (file {path})")
+
+
+def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: BodyPlacement | None,
+                         reference_points: np.ndarray | None, n_dofs: int) -> SecondOrderLoads:
+    """The :class:`~flotilla.forces.second_order.SecondOrderLoads` of the case (module
+    docstring); ``placement`` None when no body is wet; ``reference_points`` (B_db, 3) [m] the
+    database bodies' reference points (those of the WAMIT ``.out``)."""
+    case = loaded.case
+    ramp = case.simulation.ramp_duration
+    hydro = case.hydrodynamics
+    if hydro is None:
+        return SecondOrderLoads.none(n_dofs, ramp)
+    settings = hydro.second_order
+    if settings.drift == "none" and not settings.sum_frequency:
+        if settings.wave_drift_damping:
+            _fail("wave drift damping needs a drift model (drift: mean, newman or full_qtf)",
+                  f"{FIELD}.wave_drift_damping")
+        return SecondOrderLoads.none(n_dofs, ramp)
+    _check_supported(settings, hydro)
+    if placement is None or waves.n_components == 0:
+        loads = SecondOrderLoads.none(n_dofs, ramp)
+        return SecondOrderLoads(loads.drift, loads.sum_frequency,
+                                {"second_order_drift": settings.drift,
+                                 "second_order_sum_frequency": "none" if not settings.sum_frequency else "still water"})
+    from ..hydro.wamit_second_order import read_wamit_mean_drift, read_wamit_qtf
+    env = case.environment
+    prefix = loaded.resolve(hydro.wamit)
+    amplitude = waves.complex_amplitudes()
+    attributes = {"second_order_drift": settings.drift, "second_order_sum_frequency": "none"}
+    drift = sum_frequency = None
+
+    if settings.drift in ("mean", "newman"):
+        path = _mean_drift_file(prefix, settings.mean_drift_source)
+        if path is not None:
+            data = _read(read_wamit_mean_drift, path, env, reference_points)
+            method = data.metadata.get("method", "")
+        else:
+            path = _first(prefix, DIFFERENCE_QTF_FILES)
+            if path is None:
+                _fail(f"drift {settings.drift!r} needs WAMIT mean drift coefficients ({str(prefix)}.9, .7 or .8) "
+                      f"or a difference-frequency QTF ({str(prefix)}.12d, .11d or .10d); none exists",
+                      f"{FIELD}.drift")
+            data = _read(read_wamit_qtf, path, env, reference_points).mean_drift()
+            method = "difference QTF diagonal"
+        diagonal = _per_body(data, placement, lambda d: _covered(
+            lambda: d.interpolate(waves.omega, waves.direction), path)).real
+        if settings.drift == "mean":
+            omega, values = mean_harmonic(amplitude, diagonal)
+        else:
+            omega, values = difference_harmonics(amplitude, waves.omega, drift_transfer("newman", diagonal, None))
+        attributes["second_order_drift_data"] = f"{path} ({method})"
+        drift = (omega, values)
+    elif settings.drift == "full_qtf":
+        path = _first(prefix, DIFFERENCE_QTF_FILES)
+        if path is None:
+            _fail(f"drift 'full_qtf' needs a WAMIT difference-frequency QTF ({str(prefix)}.12d, .11d or .10d); "
+                  "none exists", f"{FIELD}.drift")
+        if path.suffix == ".10d":
+            warnings.warn(f"{FIELD}: {path} holds the quadratic part of the QTF only (no second-order "
+                          "potential)", HydroDataWarning, stacklevel=3)
+        qtf = _read(read_wamit_qtf, path, env, reference_points)
+        transfer = _per_body(qtf, placement, lambda q: _covered(
+            lambda: q.at_components(waves.omega, waves.direction), path))
+        transfer = _shifted(transfer, waves, placement, "difference")
+        drift = difference_harmonics(amplitude, waves.omega, transfer)
+        attributes["second_order_drift_data"] = str(path)
+
+    if settings.sum_frequency:
+        path = _first(prefix, SUM_QTF_FILES)
+        if path is None:
+            _fail(f"sum_frequency needs a WAMIT sum-frequency QTF ({str(prefix)}.12s, .11s or .10s); none exists",
+                  f"{FIELD}.sum_frequency")
+        qtf = _read(read_wamit_qtf, path, env, reference_points)
+        transfer = _per_body(qtf, placement, lambda q: _covered(
+            lambda: q.at_components(waves.omega, waves.direction), path))
+        transfer = _shifted(transfer, waves, placement, "sum")
+        sum_frequency = sum_harmonics(amplitude, waves.omega, transfer)
+        attributes["second_order_sum_frequency"] = str(path)
+
+    none = SecondOrderLoads.none(n_dofs, ramp)
+    return SecondOrderLoads(
+        drift=harmonics_model(*drift, placement.dof_map, n_dofs, ramp) if drift is not None else none.drift,
+        sum_frequency=(harmonics_model(*sum_frequency, placement.dof_map, n_dofs, ramp)
+                       if sum_frequency is not None else none.sum_frequency),
+        attributes=attributes)
