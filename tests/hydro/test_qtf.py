@@ -148,3 +148,22 @@ def test_components_of_several_directions_take_their_heading_pair():
                                            + _difference(0.8, 0.5, np.pi / 2, 0.0, 3)))
     with pytest.raises(HydroDataError, match=r"headings = \(180, 0\) deg"):
         qtf.interpolate(0.8, 0.5, np.pi, 0.0)
+
+
+def test_unidirectional_components_take_the_separable_path_exactly():
+    """One direction for every component: ``W Q W^T`` per DOF equals the pointwise multilinear
+    interpolation (round-off), headings between nodes included; holes are still reported."""
+    qtf = _build(DIFFERENCE, _difference, headings=(0.0, 0.5))
+    w = np.array([0.3, 0.41, 0.5, 0.77, 0.93, 1.0])
+    for heading in (0.0, 0.2, 0.5):
+        fast = qtf.at_components(w, heading)
+        pointwise = qtf.interpolate(w[:, None], w[None, :], heading, heading)
+        np.testing.assert_allclose(fast, pointwise, rtol=0, atol=1e-13 * np.abs(pointwise).max())
+        np.testing.assert_array_equal(qtf.at_components(w, heading, dofs=[4])[:, :, 0], fast[:, :, 4])
+    w1, w2, b1, b2, k, v = _lower_triangle_entries(_difference)
+    hole = (w1 == 0.8) & (w2 == 0.5)
+    holed = qtf_from_entries(DIFFERENCE, w1[~hole], w2[~hole], b1[~hole], b2[~hole], k[~hole], v[~hole],
+                             n_bodies=1, water_density=1025.0, gravity=9.81, source="holes.12d")
+    holed.at_components([0.3, 0.4], 0.0)
+    with pytest.raises(HydroDataError, match=r"holes\.12d is incomplete"):
+        holed.at_components([0.45, 0.7], 0.0)

@@ -183,3 +183,23 @@ def test_uncovered_frequency_names_the_file():
                                          {"amplitude": 1.0, "frequency": 0.2, "direction": 0.0}])
     with pytest.raises(CaseFileError, match=r"hydrodynamics\.second_order.*does not cover.*12d"):
         build_model(data)
+
+
+@pytest.mark.filterwarnings("ignore::flotilla.errors.FlotillaWarning")
+def test_irregular_sea_folds_onto_few_harmonics():
+    """A JONSWAP sea with second-order loads has its components at the bins' centres: the
+    difference pairs fold onto at most n harmonics (multiples of the bin width), the sum pairs
+    onto at most 2 n; the mean is sum_i a_i^2 Q-_ii over the components inside the QTF."""
+    data = _semi({"drift": "full_qtf", "sum_frequency": True}, [{"amplitude": 1.0, "frequency": 0.6}], duration=600.0)
+    data["waves"] = {"type": "jonswap", "hs": 4.0, "tp": 10.0, "direction": 0.0, "seed": 3, "frequency_max": 2.4}
+    model = build_model(data)
+    waves, loads = model.waves, model.second_order_loads
+    step = np.diff(waves.omega)
+    np.testing.assert_allclose(step, step[0], rtol=1e-9)
+    n = waves.n_components
+    assert len(loads.drift.omega) <= n and len(loads.sum_frequency.omega) <= 2 * n
+    np.testing.assert_allclose(loads.drift.omega / step[0], np.round(loads.drift.omega / step[0]), atol=1e-6)
+    difference = read_wamit_qtf(str(SEMI) + ".12d", water_density=RHO, gravity=G).moved_to(np.array([COG]))
+    diagonal = difference.interpolate(waves.omega, waves.omega, 0.0, 0.0).real
+    np.testing.assert_allclose(loads.mean_drift(), waves.amplitude ** 2 @ diagonal,
+                               rtol=1e-10, atol=1e-10 * np.abs(diagonal).max())

@@ -39,7 +39,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..waves.second_order_synthesis import newman_transfer
 from .excitation import ExcitationModel
 
 DRIFT_MODELS = ("none", "mean", "newman", "full_qtf")
@@ -81,20 +80,58 @@ class SecondOrderLoads:
         return self.drift.amplitudes[zero].real.sum(axis=0)
 
 
-def _merged(omega: np.ndarray, amplitudes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Harmonics of equal frequency merged (their complex amplitudes summed), zeros dropped."""
-    if omega.size == 0:
-        return omega, amplitudes
-    scale = max(float(np.abs(omega).max()), 1e-300)
-    keys = np.round(omega / (_MERGE_RTOL * scale)).astype(np.int64)
-    unique, inverse = np.unique(keys, return_inverse=True)
-    merged = np.zeros((len(unique), amplitudes.shape[1]), dtype=complex)
-    np.add.at(merged, inverse, amplitudes)
-    frequency = np.zeros(len(unique))
-    np.add.at(frequency, inverse, omega)
-    frequency /= np.bincount(inverse)
-    keep = np.any(merged != 0.0, axis=1)
-    return frequency[keep], merged[keep]
+class PairFolding:
+    """The ordered pairs of a sea's components folded onto their distinct frequencies, built once
+    for a sea and applied DOF by DOF (:meth:`fold`), so that no (n, n, 6B) array is formed.
+
+    ``kind`` ``difference``: the pairs ``i >= j`` at ``|w_i - w_j|`` (amplitude conjugated where
+    ``w_i < w_j``), weight 1 on the diagonal and 2 off it; ``sum``: ``i <= j`` at ``w_i + w_j``.
+    Frequencies equal to within ``_MERGE_RTOL`` of the largest are one harmonic (:attr:`omega`).
+    """
+
+    def __init__(self, omega: np.ndarray, kind: str):
+        omega = np.asarray(omega, dtype=float)
+        if kind == "difference":
+            self.i, self.j = np.tril_indices(len(omega))
+            frequency = omega[self.i] - omega[self.j]
+            self.conjugate = frequency < 0.0
+            frequency = np.abs(frequency)
+        elif kind == "sum":
+            self.i, self.j = np.triu_indices(len(omega))
+            frequency = omega[self.i] + omega[self.j]
+            self.conjugate = np.zeros(len(frequency), dtype=bool)
+        else:
+            raise ValueError(f"kind must be 'difference' or 'sum', got {kind!r}")
+        self.kind = kind
+        self.factor = np.where(self.i == self.j, 1.0, 2.0)
+        scale = max(float(frequency.max(initial=0.0)), 1e-300)
+        keys = np.round(frequency / (_MERGE_RTOL * scale)).astype(np.int64)
+        unique, self.inverse = np.unique(keys, return_inverse=True)
+        counts = np.bincount(self.inverse, minlength=len(unique))
+        self.omega = np.bincount(self.inverse, frequency, minlength=len(unique)) / np.maximum(counts, 1)
+        """(n_h,) the distinct frequencies [rad/s]."""
+
+    def fold(self, amplitude: np.ndarray, transfer: np.ndarray) -> np.ndarray:
+        """(n_h,) complex amplitudes [N or N m] of the harmonics for one DOF: ``amplitude``
+        (n,) the components' complex amplitudes [m], ``transfer`` (n, n) its QTF [N/m^2, N/m]."""
+        if self.kind == "difference":
+            products = amplitude[self.i] * np.conj(amplitude[self.j])
+        else:
+            products = amplitude[self.i] * amplitude[self.j]
+        values = self.factor * products * transfer[self.i, self.j]
+        values = np.where(self.conjugate, np.conj(values), values)
+        n = len(self.omega)
+        return (np.bincount(self.inverse, values.real, minlength=n)
+                + 1j * np.bincount(self.inverse, values.imag, minlength=n))
+
+
+def fold_columns(folding: PairFolding, amplitude: np.ndarray, columns) -> tuple[np.ndarray, np.ndarray]:
+    """Harmonics (omega (n_h,), amplitudes (n_h, m)) of the transfer matrices ``columns`` (an
+    iterable of m (n, n) arrays, one per DOF, produced one at a time); harmonics zero in every
+    DOF are dropped."""
+    folded = np.stack([folding.fold(amplitude, column) for column in columns], axis=1)
+    keep = np.any(folded != 0.0, axis=1)
+    return folding.omega[keep], folded[keep]
 
 
 def difference_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.ndarray
@@ -103,23 +140,17 @@ def difference_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.
     amplitudes (n_h, m) [N, N m] from the components' complex amplitudes ``amplitude`` (n,) [m],
     frequencies ``omega`` (n,) [rad/s] and a Hermitian transfer matrix ``transfer`` (n, n, m)
     [N/m^2, N/m]."""
-    i, j = np.tril_indices(len(omega))
-    factor = np.where(i == j, 1.0, 2.0)[:, None]
-    values = factor * (amplitude[i] * np.conj(amplitude[j]))[:, None] * transfer[i, j]
-    difference = omega[i] - omega[j]
-    negative = difference < 0.0          # the same harmonic at |w|, conjugate amplitude
-    values[negative] = np.conj(values[negative])
-    return _merged(np.abs(difference), values)
+    transfer = np.asarray(transfer)
+    return fold_columns(PairFolding(omega, "difference"), amplitude,
+                        (transfer[:, :, k] for k in range(transfer.shape[2])))
 
 
 def sum_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray]:
     """The harmonics of ``F+`` (module docstring), as :func:`difference_harmonics` for a
     symmetric transfer matrix (n, n, m)."""
-    i, j = np.triu_indices(len(omega))
-    factor = np.where(i == j, 1.0, 2.0)[:, None]
-    values = factor * (amplitude[i] * amplitude[j])[:, None] * transfer[i, j]
-    return _merged(omega[i] + omega[j], values)
+    transfer = np.asarray(transfer)
+    return fold_columns(PairFolding(omega, "sum"), amplitude, (transfer[:, :, k] for k in range(transfer.shape[2])))
 
 
 def mean_harmonic(amplitude: np.ndarray, diagonal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -127,16 +158,6 @@ def mean_harmonic(amplitude: np.ndarray, diagonal: np.ndarray) -> tuple[np.ndarr
     diagonal ``diagonal`` (n, m) [N/m^2, N/m]."""
     value = (np.abs(amplitude) ** 2) @ np.asarray(diagonal, dtype=float)
     return np.zeros(1), value[None, :].astype(complex)
-
-
-def drift_transfer(model: str, diagonal: np.ndarray | None, full: np.ndarray | None) -> np.ndarray:
-    """The difference transfer matrix (n, n, m) of the drift model ``newman`` (from the diagonal
-    (n, m)) or ``full_qtf`` (``full`` itself)."""
-    if model == "newman":
-        return newman_transfer(diagonal)
-    if model == "full_qtf":
-        return full
-    raise ValueError(f"drift model {model!r} has no transfer matrix (one of 'newman', 'full_qtf')")
 
 
 def harmonics_model(omega: np.ndarray, amplitudes: np.ndarray, dof_map: np.ndarray, n_dofs: int,

@@ -272,15 +272,56 @@ class QuadraticTransferFunction:
         (frequencies [rad/s], directions [rad] of the sea's components)."""
         self.at_components(frequencies, directions)
 
-    def at_components(self, frequencies, directions) -> np.ndarray:
-        """Transfer matrix of a sea's components: ``Q(w_i, w_j, b_i, b_j)``, shape (n, n, 6B).
+    def at_components(self, frequencies, directions, dofs=None) -> np.ndarray:
+        """Transfer matrix of a sea's components: ``Q(w_i, w_j, b_i, b_j)``, shape (n, n, 6B),
+        or (n, n, len(dofs)) for the DOFs ``dofs`` only.
 
         ``frequencies`` (n,) [rad/s] and ``directions`` (n,) [rad] of the components (one
         direction per component; a scalar applies to all).
         """
         w = np.atleast_1d(np.asarray(frequencies, dtype=float))
         b = np.broadcast_to(np.asarray(directions, dtype=float), w.shape)
-        return self.interpolate(w[:, None], w[None, :], b[:, None], b[None, :])
+        dofs = np.arange(self.n_dofs) if dofs is None else np.atleast_1d(np.asarray(dofs, dtype=int))
+        if w.size > 1 and np.all(b == b[0]):
+            return self._unidirectional_at(w, float(b[0]), dofs)
+        return self.interpolate(w[:, None], w[None, :], b[:, None], b[None, :])[:, :, dofs]
+
+    def _unidirectional_at(self, w: np.ndarray, heading: float, dofs: np.ndarray) -> np.ndarray:
+        """:meth:`at_components` for components of one direction: the same multilinear
+        interpolation, as ``W Q_b W^T`` per DOF (``W`` (n, n_omega) the frequency weights,
+        ``Q_b`` the QTF at the heading pair (b, b)): O(n^2) by matrix products instead of 16
+        gathers of (n, n) points."""
+        b = _wrap_headings(np.array([heading]), self.headings)
+        lower, upper, fraction, inside = _axis_weights(w, self.omega, _GRID_RTOL * float(self.omega[-1]))
+        h_lower, h_upper, h_fraction, h_inside = _axis_weights(b, self.headings, 1e-6)
+        if not (np.all(inside) and h_inside[0]):
+            k = int(np.flatnonzero(~inside)[0]) if not np.all(inside) else 0
+            self.interpolate(w[k], w[k], heading, heading)      # raises, naming the pair
+        rows = np.arange(len(w))
+        weights = np.zeros((len(w), len(self.omega)))
+        np.add.at(weights, (rows, lower), 1.0 - fraction)
+        np.add.at(weights, (rows, upper), fraction)
+        heading_weights = {}
+        for pick_1 in (0, 1):
+            for pick_2 in (0, 1):
+                weight = ((h_fraction[0] if pick_1 else 1.0 - h_fraction[0])
+                          * (h_fraction[0] if pick_2 else 1.0 - h_fraction[0]))
+                if weight > 0.0:
+                    key = (int(h_upper[0] if pick_1 else h_lower[0]), int(h_upper[0] if pick_2 else h_lower[0]))
+                    heading_weights[key] = heading_weights.get(key, 0.0) + weight
+        values = sum(weight * self.values[:, :, h, l, :][:, :, dofs] for (h, l), weight in heading_weights.items())
+        absent = np.zeros(self.values.shape[:2], dtype=bool)
+        present = self.dofs_present
+        for (h, l) in heading_weights:
+            absent |= ~np.all(self.available[:, :, h, l, :] | ~present, axis=-1)
+        used = (weights > 0.0).astype(float)
+        if np.any(used @ absent.astype(float) @ used.T > 0.0):
+            k_1, k_2 = np.argwhere(used @ absent.astype(float) @ used.T > 0.0)[0]
+            self.interpolate(w[k_1], w[k_2], heading, heading)   # raises, naming the pair
+        out = np.empty((len(w), len(w), len(dofs)), dtype=complex)
+        for k in range(len(dofs)):
+            out[:, :, k] = weights @ values[:, :, k] @ weights.T
+        return out
 
     def moved_to(self, new_reference_points: np.ndarray) -> "QuadraticTransferFunction":
         """The QTF with moments about new reference points [m] (B, 3), global frame:

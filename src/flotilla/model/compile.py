@@ -375,9 +375,14 @@ def _build_waves(case: Case, db: HydroDatabase | None) -> WaveComponents:
             omega_max = min(omega_max or band.omega_max, db.omega[-1])
         else:
             default_loss = 0.001
+        # with second-order loads the frequencies are the bins' centres: the pair sums then fold
+        # onto few harmonics (forces.second_order; docs/case_file.md)
+        second = case.hydrodynamics.second_order if case.hydrodynamics is not None else None
+        commensurate = second is not None and (second.drift != "none" or second.sum_frequency)
         components = irregular_wave(w.type, w.hs, w.tp, np.radians(w.direction), w.seed,
                                     case.simulation.duration, env.depth, env.gravity, gamma=w.gamma,
-                                    omega_min=omega_min, omega_max=omega_max)
+                                    omega_min=omega_min, omega_max=omega_max,
+                                    frequencies="centres" if commensurate else "random")
         lost = 1.0 - components.energy_fraction
         if db is not None and lost > SPECTRUM_ENERGY_ERROR:
             raise CaseFileError(

@@ -22,9 +22,11 @@ from pathlib import Path
 import numpy as np
 
 from ..case.load import CaseFileError, LoadedCase
+from ..case.schema import SpectrumWave
 from ..errors import FlotillaError, HydroDataWarning
-from ..forces.second_order import (SecondOrderLoads, difference_harmonics, drift_transfer, harmonics_model,
-                                   mean_harmonic, sum_harmonics, translation_phase)
+from ..forces.second_order import (PairFolding, SecondOrderLoads, fold_columns, harmonics_model, mean_harmonic,
+                                   translation_phase)
+from ..waves.second_order_synthesis import newman_transfer
 from ..waves.wave_field import WaveComponents
 
 FIELD = "hydrodynamics.second_order"
@@ -91,25 +93,35 @@ def _read(reader, path: Path, env, points):
 def _per_body(data, placement: BodyPlacement, select):
     """``select(moved)`` for each wet body, moments about its CoG: (..., 6) blocks stacked
     along the last axis (..., 6k)."""
-    blocks = []
-    for k, index in enumerate(placement.database_index):
-        n_bodies = len(data.body_names)
-        if index >= n_bodies:
-            _fail(f"{data.source} has {n_bodies} bodies; the model's wet body {k} maps to database body {index}")
-        points = data.reference_points.copy()
-        points[index] = placement.points[k] - np.r_[placement.offsets[k], 0.0]
-        moved = data.moved_to(points)
-        blocks.append(select(moved)[..., 6 * index:6 * index + 6])
+    blocks = [select(_moved(data, placement, k))[..., 6 * index:6 * index + 6]
+              for k, index in enumerate(placement.database_index)]
     return np.concatenate(blocks, axis=-1)
 
 
-def _shifted(transfer: np.ndarray, waves: WaveComponents, placement: BodyPlacement, kind: str) -> np.ndarray:
-    """The transfer matrices (n, n, 6k) of reused database bodies moved by their offsets."""
-    out = transfer.copy()
-    for k, offset in enumerate(placement.offsets):
-        if np.any(offset != 0.0):
-            out[:, :, 6 * k:6 * k + 6] *= translation_phase(waves.wavenumber, waves.direction, offset, kind)[..., None]
-    return out
+def _moved(data, placement: BodyPlacement, k: int):
+    """``data`` with the moments of database body ``placement.database_index[k]`` about the CoG
+    of the model's wet body k (before the horizontal shift of a reused body)."""
+    index = placement.database_index[k]
+    n_bodies = len(data.body_names)
+    if index >= n_bodies:
+        _fail(f"{data.source} has {n_bodies} bodies; the model's wet body {k} maps to database body {index}")
+    points = data.reference_points.copy()
+    points[index] = placement.points[k] - np.r_[placement.offsets[k], 0.0]
+    return data.moved_to(points)
+
+
+def _qtf_columns(qtf, placement: BodyPlacement, sea: WaveComponents, path: Path):
+    """The QTF at the sea's components, one (n, n) DOF at a time (body by body, surge..yaw), with
+    the phase of a reused body's shift."""
+    for k, index in enumerate(placement.database_index):
+        moved = _moved(qtf, placement, k)
+        offset = placement.offsets[k]
+        phase = (translation_phase(sea.wavenumber, sea.direction, offset, qtf.kind) if np.any(offset != 0.0)
+                 else None)
+        for dof in range(6):
+            column = _covered(lambda: moved.at_components(sea.omega, sea.direction, dofs=[6 * index + dof]),
+                              path)[:, :, 0]
+            yield column if phase is None else column * phase
 
 
 def _covered(call, path):
@@ -117,6 +129,36 @@ def _covered(call, path):
         return call()
     except FlotillaError as exc:
         _fail(f"{exc} (file {path})")
+
+
+LEFT_OUT_WARNING = 0.001
+LEFT_OUT_ERROR = 0.01
+"""Shares of an irregular sea's variance outside the second-order data's frequencies that are
+warned about and refused (the first order's rule for the database, ``model.compile``)."""
+
+
+def _inside(waves: WaveComponents, omega: np.ndarray, irregular: bool, path: Path) -> WaveComponents:
+    """The components inside the data's frequencies [omega[0], omega[-1]] (rad/s). A given
+    sea (regular, components) must lie inside: the interpolation then names the uncovered pair.
+    An irregular sea's tail outside is left out of the second-order sums, with a warning above
+    0.1 % of its variance, refused above 1 %."""
+    tolerance = 1e-6 * float(omega[-1])
+    inside = (waves.omega >= omega[0] - tolerance) & (waves.omega <= omega[-1] + tolerance)
+    if not irregular or np.all(inside):
+        return waves
+    variance = float(np.sum(waves.amplitude ** 2))
+    lost = float(np.sum(waves.amplitude[~inside] ** 2)) / variance if variance > 0 else 0.0
+    if lost > LEFT_OUT_ERROR:
+        _fail(f"{100 * lost:.2g} % of the sea's variance lies outside the frequencies of {path} "
+              f"({omega[0]:.4g} to {omega[-1]:.4g} rad/s; at most {100 * LEFT_OUT_ERROR:.0f} % may be left "
+              "out of the second-order loads); narrow the sea's band (waves.frequency_min / frequency_max) "
+              "or extend the second-order data")
+    if lost > LEFT_OUT_WARNING:
+        warnings.warn(f"{FIELD}: the components outside {omega[0]:.4g}-{omega[-1]:.4g} rad/s ({path}), "
+                      f"{100 * lost:.2f} % of the sea's variance, are left out of the second-order loads",
+                      HydroDataWarning, stacklevel=4)
+    return WaveComponents(omega=waves.omega[inside], amplitude=waves.amplitude[inside], phase=waves.phase[inside],
+                          direction=waves.direction[inside], wavenumber=waves.wavenumber[inside])
 
 
 def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: BodyPlacement | None,
@@ -144,7 +186,7 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
     from ..hydro.wamit_second_order import read_wamit_mean_drift, read_wamit_qtf
     env = case.environment
     prefix = loaded.resolve(hydro.wamit)
-    amplitude = waves.complex_amplitudes()
+    irregular = isinstance(case.waves, SpectrumWave)
     attributes = {"second_order_drift": settings.drift, "second_order_sum_frequency": "none"}
     drift = sum_frequency = None
 
@@ -161,12 +203,14 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
                       f"{FIELD}.drift")
             data = _read(read_wamit_qtf, path, env, reference_points).mean_drift()
             method = "difference QTF diagonal"
+        sea = _inside(waves, data.omega, irregular, path)
         diagonal = _per_body(data, placement, lambda d: _covered(
-            lambda: d.interpolate(waves.omega, waves.direction), path)).real
+            lambda: d.interpolate(sea.omega, sea.direction), path)).real
         if settings.drift == "mean":
-            omega, values = mean_harmonic(amplitude, diagonal)
+            omega, values = mean_harmonic(sea.complex_amplitudes(), diagonal)
         else:
-            omega, values = difference_harmonics(amplitude, waves.omega, drift_transfer("newman", diagonal, None))
+            columns = (newman_transfer(diagonal[:, c])[:, :, 0] for c in range(diagonal.shape[1]))
+            omega, values = fold_columns(PairFolding(sea.omega, "difference"), sea.complex_amplitudes(), columns)
         attributes["second_order_drift_data"] = f"{path} ({method})"
         drift = (omega, values)
     elif settings.drift == "full_qtf":
@@ -178,10 +222,9 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
             warnings.warn(f"{FIELD}: {path} holds the quadratic part of the QTF only (no second-order "
                           "potential)", HydroDataWarning, stacklevel=3)
         qtf = _read(read_wamit_qtf, path, env, reference_points)
-        transfer = _per_body(qtf, placement, lambda q: _covered(
-            lambda: q.at_components(waves.omega, waves.direction), path))
-        transfer = _shifted(transfer, waves, placement, "difference")
-        drift = difference_harmonics(amplitude, waves.omega, transfer)
+        sea = _inside(waves, qtf.omega, irregular, path)
+        drift = fold_columns(PairFolding(sea.omega, "difference"), sea.complex_amplitudes(),
+                             _qtf_columns(qtf, placement, sea, path))
         attributes["second_order_drift_data"] = str(path)
 
     if settings.sum_frequency:
@@ -190,10 +233,9 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
             _fail(f"sum_frequency needs a WAMIT sum-frequency QTF ({str(prefix)}.12s, .11s or .10s); none exists",
                   f"{FIELD}.sum_frequency")
         qtf = _read(read_wamit_qtf, path, env, reference_points)
-        transfer = _per_body(qtf, placement, lambda q: _covered(
-            lambda: q.at_components(waves.omega, waves.direction), path))
-        transfer = _shifted(transfer, waves, placement, "sum")
-        sum_frequency = sum_harmonics(amplitude, waves.omega, transfer)
+        sea = _inside(waves, qtf.omega, irregular, path)
+        sum_frequency = fold_columns(PairFolding(sea.omega, "sum"), sea.complex_amplitudes(),
+                                     _qtf_columns(qtf, placement, sea, path))
         attributes["second_order_sum_frequency"] = str(path)
 
     none = SecondOrderLoads.none(n_dofs, ramp)

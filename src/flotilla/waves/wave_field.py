@@ -259,7 +259,7 @@ def irregular_wave(kind: str | SpectrumFunction, hs: float, tp: float, direction
                    seed: int | None, duration: float, depth: float, g: float,
                    gamma: float = 3.3, omega_min: float | None = None,
                    omega_max: float | None = None, energy_fraction: float = 0.999, *,
-                   n_components: int | None = None) -> WaveComponents:
+                   n_components: int | None = None, frequencies: str = "random") -> WaveComponents:
     """Long-crested irregular sea: random-phase components of a wave spectrum.
 
     Discretisation ("no repetition within the duration"): the band
@@ -268,7 +268,10 @@ def irregular_wave(kind: str | SpectrumFunction, hs: float, tp: float, direction
     unless ``n_components`` asks for more). Component ``j`` has
 
     - frequency drawn uniformly at random inside bin ``j`` (so the record does not repeat with
-      period ``2 pi / dw`` either),
+      period ``2 pi / dw`` either), or with ``frequencies="centres"`` the bin centre: the
+      frequencies are then commensurate (``w_j = w_0 + (j + 1/2) dw``), the sea's envelope repeats
+      with period ``2 pi / dw >= duration`` and its second-order loads have at most ``2 n``
+      distinct frequencies (``forces.second_order``); the phases are the same either way,
     - amplitude ``a_j = sqrt(2 S(w_c) dw)`` with ``w_c`` the bin centre (so that
       ``sum a_j^2 / 2`` is the midpoint-rule m0 of the band),
     - phase uniform in [0, 2 pi),
@@ -343,7 +346,10 @@ def irregular_wave(kind: str | SpectrumFunction, hs: float, tp: float, direction
     centres = w0 + (index + 0.5) * dw
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0.0, 2.0 * np.pi, n)
-    omega = w0 + (index + rng.uniform(0.0, 1.0, n)) * dw
+    offsets = rng.uniform(0.0, 1.0, n)
+    if frequencies not in ("random", "centres"):
+        raise ValueError(f"frequencies must be 'random' or 'centres', got {frequencies!r}")
+    omega = w0 + (index + (offsets if frequencies == "random" else 0.5)) * dw
     amplitude = np.sqrt(2.0 * np.clip(spectrum_fn(centres), 0.0, None) * dw)
     logger.info("irregular sea: %d components in [%.4g, %.4g] rad/s (dw = %.3g rad/s), "
                 "%.4f of m0 in the band", n, w0, w1, dw, captured)
