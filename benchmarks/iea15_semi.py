@@ -6,7 +6,12 @@ every 0.5 s; radiation by convolution (60 s kernel) and by state space.
 Quadratic drag (diagonal, about the CoG) is an estimate from Morison drag on the columns and
 heave plates (Cd 0.6 / 4.8), not a calibrated value: the case is for timing, not for motions.
 
+Second-order loads (issue 11): ``--second-order full_qtf`` adds the drift from the full
+difference QTF and the sum-frequency force (``.12d``, ``.12s``), ``newman`` / ``mean`` the drift
+alone; ``compare`` runs first order only and the full QTF side by side.
+
 Usage: python benchmarks/iea15_semi.py [--duration 10800] [--radiation convolution|state_space|both]
+       [--second-order none|mean|newman|full_qtf|compare]
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ WAMIT = REPO.parent / "shared" / "data" / "wamit-iea15-semi" / "IEA-15-240-RWT-U
 RHO, VOLUME = 1025.0, 20206.35
 
 
-def case(duration: float, radiation: str) -> dict:
+def case(duration: float, radiation: str, second_order: str = "none") -> dict:
     mass = RHO * VOLUME
     lines = []
     for k, angle in enumerate((180.0, 60.0, -60.0)):
@@ -34,7 +39,8 @@ def case(duration: float, radiation: str) -> dict:
     return {
         "name": "iea15_semi",
         "environment": {"water_depth": 200.0, "water_density": RHO, "gravity": 9.80665},
-        "hydrodynamics": {"wamit": str(WAMIT), "radiation_cutoff_time": 60.0},
+        "hydrodynamics": {"wamit": str(WAMIT), "radiation_cutoff_time": 60.0,
+                          "second_order": {"drift": second_order, "sum_frequency": second_order == "full_qtf"}},
         "bodies": [{"name": "semi", "hydrodynamics_name": 1, "mass": mass,
                     "center_of_gravity": [0.0, 0.0, -14.4],
                     "inertia": [[1.2507e10, 0, 0], [0, 1.2507e10, 0], [0, 0, 2.3667e10]],
@@ -50,13 +56,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10800.0)
     parser.add_argument("--radiation", default="both", choices=["convolution", "state_space", "both"])
+    parser.add_argument("--second-order", default="none", choices=["none", "mean", "newman", "full_qtf", "compare"])
     args = parser.parse_args()
     if not Path(str(WAMIT) + ".1").exists():
         raise SystemExit(f"WAMIT data not found at {WAMIT}.*")
     methods = ["convolution", "state_space"] if args.radiation == "both" else [args.radiation]
     print(HEADER)
+    orders = ["none", "full_qtf"] if args.second_order == "compare" else [args.second_order]
     for method in methods:
-        print(measure(f"IEA 15 MW semi, JONSWAP Hs 4 m, {method}", case(args.duration, method)).row(), flush=True)
+        for order in orders:
+            label = "" if order == "none" else f", second order {order}"
+            print(measure(f"IEA 15 MW semi, JONSWAP Hs 4 m, {method}{label}", case(args.duration, method, order)).row(),
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -90,3 +90,15 @@ def test_integers_still_accepted_as_numbers(tc1):
     data = copy.deepcopy(tc1)
     data["waves"]["frequency"] = 1
     assert validate_case_data(data).waves.frequency == 1.0
+
+
+def test_errors_inside_a_union_member_named_like_one_of_its_keys():
+    """``waves: {type: components, components: [...]}``: the member label 'components' is not
+    taken for the key of the same name, so each error names its own path."""
+    base = {"bodies": [{"name": "a", "mass": 1.0, "center_of_gravity": [0, 0, 0],
+                        "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}], "simulation": {"duration": 1.0}}
+    with pytest.raises(CaseFileError, match=r"waves\.components\[0\]\.amplitude: .*greater than or equal to 0"):
+        validate_case_data(dict(base, waves={"type": "components", "components": [{"amplitude": -1.0, "frequency": 1.0}]}))
+    with pytest.raises(CaseFileError, match=r"waves\.direction: unknown key"):
+        validate_case_data(dict(base, waves={"type": "components", "direction": 180.0,
+                                             "components": [{"amplitude": 1.0, "frequency": 1.0}]}))

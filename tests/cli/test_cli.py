@@ -22,7 +22,7 @@ EXAMPLES = Path(flotilla.__file__).resolve().parent / "examples"
 DATABASE = EXAMPLES / "data" / "cuboid_single.nc"
 TC1 = (EXAMPLES / "tc1.yaml").read_text()
 DOFS = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
-SOURCES = {"hydrostatic", "radiation", "excitation", "connections", "damping", "user"}
+SOURCES = {"hydrostatic", "radiation", "excitation", "connections", "damping", "user", "drift", "sum_frequency"}
 DURATION, INTERVAL = 20.0, 0.5
 
 

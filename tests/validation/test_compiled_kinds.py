@@ -76,7 +76,7 @@ def _joint(joint: dict) -> dict:
 
 def _waves(waves: dict) -> dict:
     data = _base()
-    data["waves"] = {"direction": 180.0} | waves
+    data["waves"] = waves if waves["type"] == "components" else {"direction": 180.0} | waves
     return data
 
 
@@ -116,6 +116,8 @@ CASES: dict[str, typing.Callable[[], dict]] = {
     "radiation:state_space": lambda: _radiation("state_space"),
     "waves:regular": lambda: _waves({"type": "regular", "amplitude": 1.0, "frequency": 0.6}),
     "waves:jonswap": lambda: _waves({"type": "jonswap", "hs": 2.5, "tp": 10.0, "seed": 1}),
+    "waves:components": lambda: _waves({"type": "components", "components": [
+        {"amplitude": 1.0, "frequency": 0.6}, {"amplitude": 0.5, "frequency": 0.8, "direction": 150.0}]}),
     "waves:pierson_moskowitz": lambda: _waves({"type": "pierson_moskowitz", "hs": 2.5, "tp": 10.0,
                                                "seed": 1}),
     "damping:quadratic": _quadratic_damping,

@@ -57,13 +57,19 @@ def _field_path(loc: tuple, data: object, missing: bool = False) -> str:
     """
     parts: list[str] = []
     node = data
+    tag_seen = False          # the union member label of the current node was skipped already
     for position, item in enumerate(loc):
         if isinstance(item, int):
             parts.append(f"[{item}]")
             node = node[item] if isinstance(node, list) and item < len(node) else None
+            tag_seen = False
+        elif (isinstance(node, dict) and node.get("type") == item and not tag_seen
+              and position < len(loc) - 1):
+            tag_seen = True     # the member chosen by the node's own 'type' (even where a key has its name)
         elif isinstance(node, dict) and item in node:
             parts.append(("." if parts else "") + str(item))
             node = node[item]
+            tag_seen = False
         elif missing and position == len(loc) - 1:
             parts.append(("." if parts else "") + str(item))
         # else: a union tag or member label, not a key of the input
@@ -86,7 +92,7 @@ def _message(error: dict) -> str:
         loc = error.get("loc", ())
         hint = ""
         if loc and isinstance(loc[-1], str):
-            close = difflib.get_close_matches(loc[-1], sorted(_known_keys()), n=1, cutoff=0.75)
+            close = difflib.get_close_matches(loc[-1], sorted(_known_keys() - {loc[-1]}), n=1, cutoff=0.75)
             if close:
                 hint = f"; did you mean {close[0]!r}?"
         return f"unknown key{hint} (see docs/case_file.md for the keys this section accepts)"
