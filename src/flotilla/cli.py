@@ -357,6 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
     case_arguments(p)
     p.add_argument("--plot", help="also write a motion plot (PNG) to this path")
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("compile", help="compile the compiled engine's kernels into numba's cache (once per machine)")
+    p.set_defaults(func=cmd_compile)
     p = sub.add_parser("examples", help="list the built-in examples")
     p.set_defaults(func=cmd_examples)
     p = sub.add_parser("rao", help="frequency-domain RAOs of the linearised model")
@@ -387,6 +389,12 @@ def build_parser() -> argparse.ArgumentParser:
     case_arguments(p)
     p.set_defaults(func=cmd_bem)
     return parser
+
+
+def cmd_compile(args) -> int:
+    from .engines.compiled import compile_kernels
+    print(f"compiled engine kernels ready in {compile_kernels():.1f} s (numba cache)")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
