@@ -17,18 +17,12 @@ the controller's environment. So the controller sets, once per run:
   compiled engine and, under CI, checks that numba wrote its cache into this folder.
 
 Both folders live in one temporary folder that the controller removes when the run ends.
-
-At its start the controller also runs ``flotilla compile`` in the background: it takes the
-compiled engine's machine-wide compile lock (``flotilla.jit.compiling``) and compiles the kernels
-into the run's numba cache while the workers run the tests that need no compiled engine; a
-worker that reaches one waits for the lock and loads the kernels instead of compiling them again.
 """
 
 from __future__ import annotations
 
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -68,33 +62,6 @@ def _prepare_run_folder() -> Path | None:
 _RUN_FOLDER = _prepare_run_folder()
 
 
-_WARM_UP: subprocess.Popen | None = None
-WARM_UP_SCRIPT = """
-import sys, traceback
-code = 1
-try:
-    from flotilla.cli import main
-    code = main(["compile"])
-except BaseException:
-    traceback.print_exc()
-finally:
-    open(sys.argv[1], "w").write(str(code))
-"""
-"""``flotilla compile`` that leaves its exit code in a file, even when it crashes
-(``tests/validation/test_compiled_kinds.py`` checks it: a cold compile that fails must fail the run)."""
-
-
-def pytest_configure(config) -> None:
-    """In the controller: compile the engine's kernels in the background (module docstring);
-    its output goes to ``compile.log`` of the run's folder, its exit code to ``compile.code``."""
-    global _WARM_UP
-    if _RUN_FOLDER is not None and _WARM_UP is None:
-        log = open(_RUN_FOLDER / "compile.log", "w")
-        _WARM_UP = subprocess.Popen([sys.executable, "-c", WARM_UP_SCRIPT, str(_RUN_FOLDER / "compile.code")],
-                                    stdout=log, stderr=subprocess.STDOUT)
-        log.close()
-
-
 def pytest_report_header(config) -> list[str]:
     lines = [f"FLOTILLA_CACHE={os.environ.get('FLOTILLA_CACHE')}"]
     if under_ci():
@@ -104,8 +71,5 @@ def pytest_report_header(config) -> list[str]:
 
 def pytest_unconfigure(config) -> None:
     """Remove the run's temporary folder (in the process that created it)."""
-    if _WARM_UP is not None and _WARM_UP.poll() is None:
-        _WARM_UP.terminate()
-        _WARM_UP.wait()
     if _RUN_FOLDER is not None:
         shutil.rmtree(_RUN_FOLDER, ignore_errors=True)

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import copy
 import os
-import time
 import typing
 from pathlib import Path
 
@@ -190,19 +189,3 @@ def test_numba_compiled_cold_under_ci():
     model = build_model(CASES["connection:spring"]())
     simulate(model, engine="compiled")
     assert any(folder.rglob("*.nbi"))
-
-
-def test_the_runs_background_compile_succeeded():
-    """The controller's background ``flotilla compile`` (``tests/conftest.py``) compiled every
-    kernel of the compiled engine from this run's empty cache under CI: it must have succeeded,
-    or a failure of the cold compile would hide behind the workers' loading of what it cached."""
-    folder = Path(os.environ.get(RUN_FOLDER_VARIABLE, ""))
-    code = folder / "compile.code"
-    if not (folder / "compile.log").exists():
-        pytest.skip("no background compile in this run (not started by tests/conftest.py)")
-    for _ in range(3600):                  # it ends with its own run; a guard, not a budget
-        if code.exists():
-            break
-        time.sleep(1.0)
-    log = (folder / "compile.log").read_text()
-    assert code.exists() and code.read_text() == "0", log
