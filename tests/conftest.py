@@ -62,6 +62,17 @@ def _prepare_run_folder() -> Path | None:
 _RUN_FOLDER = _prepare_run_folder()
 
 
+FIRST = ("tests/validation/test_state_space_radiation.py::test_triple_cuboid_realisation_is_stable_passive_and_within_target",)
+"""Tests moved to the front of the run: the triple cuboid's state-space fit (minutes of one core,
+no compiled kernel), so that one worker fits while the other compiles the kernels, instead of
+waiting for that compile's lock (``flotilla.jit.compiling``)."""
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Put :data:`FIRST` first (the same order in every xdist worker)."""
+    items.sort(key=lambda item: not item.nodeid.startswith(FIRST))
+
+
 def pytest_report_header(config) -> list[str]:
     lines = [f"FLOTILLA_CACHE={os.environ.get('FLOTILLA_CACHE')}"]
     if under_ci():
