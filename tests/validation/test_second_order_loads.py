@@ -203,3 +203,21 @@ def test_irregular_sea_folds_onto_few_harmonics():
     diagonal = difference.interpolate(waves.omega, waves.omega, 0.0, 0.0).real
     np.testing.assert_allclose(loads.mean_drift(), waves.amplitude ** 2 @ diagonal,
                                rtol=1e-10, atol=1e-10 * np.abs(diagonal).max())
+
+
+def test_irregular_tail_outside_the_qtf_is_left_out_or_refused():
+    """An irregular sea's components above the QTF's 2.5 rad/s are left out of the second-order
+    sums with a warning when they hold 0.1-1 % of its variance (Tp 10 s), and refused above 1 %
+    (Tp 4 s, the peak at 1.57 rad/s); the message names the field and the file."""
+    from flotilla.errors import HydroDataWarning
+    data = _semi({"drift": "newman"}, [{"amplitude": 1.0, "frequency": 0.6}], duration=600.0)
+    data["waves"] = {"type": "jonswap", "hs": 4.0, "tp": 10.0, "direction": 0.0, "seed": 3}
+    with pytest.warns(HydroDataWarning, match=r"hydrodynamics\.second_order: the components outside .*left out"):
+        model = build_model(data)
+    inside = model.waves.omega <= 2.5
+    assert not inside.all()
+    lost = np.sum(model.waves.amplitude[~inside] ** 2) / np.sum(model.waves.amplitude ** 2)
+    assert 1e-3 < lost <= 1e-2
+    data["waves"]["tp"] = 4.0
+    with pytest.raises(CaseFileError, match=r"hydrodynamics\.second_order: .* % of the sea's variance lies outside .*12d"):
+        build_model(data)

@@ -75,17 +75,17 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
 def compile_kernels() -> float:
     """Compile (or load from numba's cache) the compiled engine's kernels, by a 1-second run of
     the built-in example ``tc1`` in still water; returns the wall time [s]. Every case has the
-    same kernel signatures, so this serves all later runs: ``flotilla compile`` before a study
-    or in a container image, and the test suite's controller at its start."""
+    same kernel signatures, so this serves all later runs (``flotilla compile``: before a study or
+    in a container image)."""
+    import yaml
     from ..case.load import load_case
     from ..examples import example_path
     from ..model.compile import compile_case
-    import yaml
     started = _time.perf_counter()
-    data = yaml.safe_load(example_path("tc1").read_text())
+    path = example_path("tc1")
+    data = yaml.safe_load(path.read_text())
     data["waves"] = {"type": "none"}
     data["simulation"].update(duration=1.0, output_interval=0.5, start_from="rest")
-    path = example_path("tc1")
     run(compile_case(load_case(yaml.safe_dump(data), base_directory=path.parent), progress=False))
     return _time.perf_counter() - started
 

@@ -41,9 +41,6 @@ import numpy as np
 
 from .excitation import ExcitationModel
 
-DRIFT_MODELS = ("none", "mean", "newman", "full_qtf")
-"""The values of ``hydrodynamics.second_order.drift``."""
-
 _MERGE_RTOL = 1e-12
 """Harmonics whose frequencies differ by at most this times the largest one are merged."""
 
@@ -82,28 +79,33 @@ class SecondOrderLoads:
 
 class PairFolding:
     """The ordered pairs of a sea's components folded onto their distinct frequencies, built once
-    for a sea and applied DOF by DOF (:meth:`fold`), so that no (n, n, 6B) array is formed.
+    for a sea (with the products of its complex amplitudes ``amplitude`` (n,) [m]) and applied
+    DOF by DOF (:meth:`fold`), so that no (n, n, 6B) array is formed.
 
-    ``kind`` ``difference``: the pairs ``i >= j`` at ``|w_i - w_j|`` (amplitude conjugated where
-    ``w_i < w_j``), weight 1 on the diagonal and 2 off it; ``sum``: ``i <= j`` at ``w_i + w_j``.
-    Frequencies equal to within ``_MERGE_RTOL`` of the largest are one harmonic (:attr:`omega`).
+    ``kind`` ``difference``: the pairs ``i >= j`` at ``|w_i - w_j|`` with ``A_i conj(A_j)``
+    (conjugated where ``w_i < w_j``); ``sum``: ``i <= j`` at ``w_i + w_j`` with ``A_i A_j``;
+    weight 1 on the diagonal and 2 off it. Frequencies equal to within ``_MERGE_RTOL`` of the
+    largest are one harmonic (:attr:`omega`).
     """
 
-    def __init__(self, omega: np.ndarray, kind: str):
+    def __init__(self, omega: np.ndarray, amplitude: np.ndarray, kind: str):
         omega = np.asarray(omega, dtype=float)
+        amplitude = np.asarray(amplitude, dtype=complex)
         if kind == "difference":
             self.i, self.j = np.tril_indices(len(omega))
             frequency = omega[self.i] - omega[self.j]
-            self.conjugate = frequency < 0.0
-            frequency = np.abs(frequency)
+            products = amplitude[self.i] * np.conj(amplitude[self.j])
         elif kind == "sum":
             self.i, self.j = np.triu_indices(len(omega))
             frequency = omega[self.i] + omega[self.j]
-            self.conjugate = np.zeros(len(frequency), dtype=bool)
+            products = amplitude[self.i] * amplitude[self.j]
         else:
             raise ValueError(f"kind must be 'difference' or 'sum', got {kind!r}")
-        self.kind = kind
-        self.factor = np.where(self.i == self.j, 1.0, 2.0)
+        self.conjugate = frequency < 0.0
+        """Pairs whose harmonic is taken at |w| with the conjugate amplitude."""
+        self.weights = np.where(self.i == self.j, 1.0, 2.0) * products
+        """(n_pairs,) the pairs' factors of the QTF [m^2]."""
+        frequency = np.abs(frequency)
         scale = max(float(frequency.max(initial=0.0)), 1e-300)
         keys = np.round(frequency / (_MERGE_RTOL * scale)).astype(np.int64)
         unique, self.inverse = np.unique(keys, return_inverse=True)
@@ -111,27 +113,28 @@ class PairFolding:
         self.omega = np.bincount(self.inverse, frequency, minlength=len(unique)) / np.maximum(counts, 1)
         """(n_h,) the distinct frequencies [rad/s]."""
 
-    def fold(self, amplitude: np.ndarray, transfer: np.ndarray) -> np.ndarray:
-        """(n_h,) complex amplitudes [N or N m] of the harmonics for one DOF: ``amplitude``
-        (n,) the components' complex amplitudes [m], ``transfer`` (n, n) its QTF [N/m^2, N/m]."""
-        if self.kind == "difference":
-            products = amplitude[self.i] * np.conj(amplitude[self.j])
-        else:
-            products = amplitude[self.i] * amplitude[self.j]
-        values = self.factor * products * transfer[self.i, self.j]
+    def fold(self, transfer: np.ndarray) -> np.ndarray:
+        """(n_h,) complex amplitudes [N or N m] of the harmonics for one DOF of QTF ``transfer``
+        (n, n) [N/m^2, N/m]."""
+        values = self.weights * transfer[self.i, self.j]
         values = np.where(self.conjugate, np.conj(values), values)
         n = len(self.omega)
         return (np.bincount(self.inverse, values.real, minlength=n)
                 + 1j * np.bincount(self.inverse, values.imag, minlength=n))
 
 
-def fold_columns(folding: PairFolding, amplitude: np.ndarray, columns) -> tuple[np.ndarray, np.ndarray]:
+def fold_columns(folding: PairFolding, columns) -> tuple[np.ndarray, np.ndarray]:
     """Harmonics (omega (n_h,), amplitudes (n_h, m)) of the transfer matrices ``columns`` (an
     iterable of m (n, n) arrays, one per DOF, produced one at a time); harmonics zero in every
     DOF are dropped."""
-    folded = np.stack([folding.fold(amplitude, column) for column in columns], axis=1)
+    folded = np.stack([folding.fold(column) for column in columns], axis=1)
     keep = np.any(folded != 0.0, axis=1)
     return folding.omega[keep], folded[keep]
+
+
+def _harmonics(amplitude, omega, transfer, kind: str) -> tuple[np.ndarray, np.ndarray]:
+    transfer = np.asarray(transfer)
+    return fold_columns(PairFolding(omega, amplitude, kind), (transfer[:, :, k] for k in range(transfer.shape[2])))
 
 
 def difference_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.ndarray
@@ -140,17 +143,14 @@ def difference_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.
     amplitudes (n_h, m) [N, N m] from the components' complex amplitudes ``amplitude`` (n,) [m],
     frequencies ``omega`` (n,) [rad/s] and a Hermitian transfer matrix ``transfer`` (n, n, m)
     [N/m^2, N/m]."""
-    transfer = np.asarray(transfer)
-    return fold_columns(PairFolding(omega, "difference"), amplitude,
-                        (transfer[:, :, k] for k in range(transfer.shape[2])))
+    return _harmonics(amplitude, omega, transfer, "difference")
 
 
 def sum_harmonics(amplitude: np.ndarray, omega: np.ndarray, transfer: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray]:
     """The harmonics of ``F+`` (module docstring), as :func:`difference_harmonics` for a
     symmetric transfer matrix (n, n, m)."""
-    transfer = np.asarray(transfer)
-    return fold_columns(PairFolding(omega, "sum"), amplitude, (transfer[:, :, k] for k in range(transfer.shape[2])))
+    return _harmonics(amplitude, omega, transfer, "sum")
 
 
 def mean_harmonic(amplitude: np.ndarray, diagonal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -315,8 +315,9 @@ class QuadraticTransferFunction:
         for (h, l) in heading_weights:
             absent |= ~np.all(self.available[:, :, h, l, :] | ~present, axis=-1)
         used = (weights > 0.0).astype(float)
-        if np.any(used @ absent.astype(float) @ used.T > 0.0):
-            k_1, k_2 = np.argwhere(used @ absent.astype(float) @ used.T > 0.0)[0]
+        touches_hole = used @ absent.astype(float) @ used.T > 0.0
+        if np.any(touches_hole):
+            k_1, k_2 = np.argwhere(touches_hole)[0]
             self.interpolate(w[k_1], w[k_2], heading, heading)   # raises, naming the pair
         out = np.empty((len(w), len(w), len(dofs)), dtype=complex)
         for k in range(len(dofs)):

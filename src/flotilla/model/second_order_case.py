@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,17 +37,16 @@ DIFFERENCE_QTF_FILES = (".12d", ".11d", ".10d")
 SUM_QTF_FILES = (".12s", ".11s", ".10s")
 
 
-class BodyPlacement:
+class BodyPlacement(NamedTuple):
     """Where each of the model's wet bodies takes its second-order data from: ``database_index``
-    (k,) its body in the database, ``points`` (k, 3) [m] its CoG, ``offsets`` (k, 2) [m] the
-    horizontal shift of a reused database body (zeros with interaction), ``dof_map`` (6k,) its
+    (k,) int its body in the database, ``points`` (k, 3) [m] its CoG, ``offsets`` (k, 2) [m] the
+    horizontal shift of a reused database body (zeros with interaction), ``dof_map`` (6k,) int its
     DOFs in the model."""
 
-    def __init__(self, database_index, points, offsets, dof_map):
-        self.database_index = np.asarray(database_index, dtype=int)
-        self.points = np.asarray(points, dtype=float)
-        self.offsets = np.asarray(offsets, dtype=float)
-        self.dof_map = np.asarray(dof_map, dtype=int)
+    database_index: np.ndarray
+    points: np.ndarray
+    offsets: np.ndarray
+    dof_map: np.ndarray
 
 
 def _first(prefix: Path, suffixes) -> Path | None:
@@ -210,7 +210,7 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
             omega, values = mean_harmonic(sea.complex_amplitudes(), diagonal)
         else:
             columns = (newman_transfer(diagonal[:, c])[:, :, 0] for c in range(diagonal.shape[1]))
-            omega, values = fold_columns(PairFolding(sea.omega, "difference"), sea.complex_amplitudes(), columns)
+            omega, values = fold_columns(PairFolding(sea.omega, sea.complex_amplitudes(), "difference"), columns)
         attributes["second_order_drift_data"] = f"{path} ({method})"
         drift = (omega, values)
     elif settings.drift == "full_qtf":
@@ -223,7 +223,7 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
                           "potential)", HydroDataWarning, stacklevel=3)
         qtf = _read(read_wamit_qtf, path, env, reference_points)
         sea = _inside(waves, qtf.omega, irregular, path)
-        drift = fold_columns(PairFolding(sea.omega, "difference"), sea.complex_amplitudes(),
+        drift = fold_columns(PairFolding(sea.omega, sea.complex_amplitudes(), "difference"),
                              _qtf_columns(qtf, placement, sea, path))
         attributes["second_order_drift_data"] = str(path)
 
@@ -234,7 +234,7 @@ def compile_second_order(loaded: LoadedCase, waves: WaveComponents, placement: B
                   f"{FIELD}.sum_frequency")
         qtf = _read(read_wamit_qtf, path, env, reference_points)
         sea = _inside(waves, qtf.omega, irregular, path)
-        sum_frequency = fold_columns(PairFolding(sea.omega, "sum"), sea.complex_amplitudes(),
+        sum_frequency = fold_columns(PairFolding(sea.omega, sea.complex_amplitudes(), "sum"),
                                      _qtf_columns(qtf, placement, sea, path))
         attributes["second_order_sum_frequency"] = str(path)
 

@@ -155,9 +155,7 @@ def regular_wave(amplitude: float, omega: float, direction: float, phase: float 
     """
     if not omega > 0.0:
         raise ValueError(f"omega must be positive, got {omega!r}")
-    k = _wavenumber(omega, depth, g)
-    return WaveComponents(omega=[omega], amplitude=[amplitude], phase=[phase],
-                          direction=[direction], wavenumber=[k])
+    return given_components([amplitude], [omega], [direction], [phase], depth, g)
 
 
 def given_components(amplitude, omega, direction, phase, depth: float = np.inf, g: float = 9.81) -> WaveComponents:
@@ -167,8 +165,8 @@ def given_components(amplitude, omega, direction, phase, depth: float = np.inf, 
     omega = np.array(omega, dtype=float, ndmin=1)
     if np.any(~(omega > 0.0)):
         raise ValueError(f"frequencies must be positive, got {omega.tolist()}")
-    k = np.array([_wavenumber(w, depth, g) for w in omega])
-    return WaveComponents(omega=omega, amplitude=amplitude, phase=phase, direction=direction, wavenumber=k)
+    return WaveComponents(omega=omega, amplitude=amplitude, phase=phase, direction=direction,
+                          wavenumber=_wavenumber(omega, depth, g))
 
 
 def significant_band(spectrum: Callable[[np.ndarray], np.ndarray] | np.ndarray,
@@ -302,6 +300,8 @@ def irregular_wave(kind: str | SpectrumFunction, hs: float, tp: float, direction
     energy_fraction : fraction of m0 the default band keeps, in (0, 1].
     n_components : number of components; at least the minimum ``ceil(band * duration / 2 pi)``.
     """
+    if frequencies not in ("random", "centres"):
+        raise ValueError(f"frequencies must be 'random' or 'centres', got {frequencies!r}")
     if not (np.isfinite(hs) and hs > 0.0):
         raise ValueError(f"hs must be positive for an irregular sea, got {hs!r}")
     if not (np.isfinite(tp) and tp > 0.0):
@@ -347,8 +347,6 @@ def irregular_wave(kind: str | SpectrumFunction, hs: float, tp: float, direction
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0.0, 2.0 * np.pi, n)
     offsets = rng.uniform(0.0, 1.0, n)
-    if frequencies not in ("random", "centres"):
-        raise ValueError(f"frequencies must be 'random' or 'centres', got {frequencies!r}")
     omega = w0 + (index + (offsets if frequencies == "random" else 0.5)) * dw
     amplitude = np.sqrt(2.0 * np.clip(spectrum_fn(centres), 0.0, None) * dw)
     logger.info("irregular sea: %d components in [%.4g, %.4g] rad/s (dw = %.3g rad/s), "
