@@ -22,7 +22,8 @@ EXAMPLES = Path(flotilla.__file__).resolve().parent / "examples"
 DATABASE = EXAMPLES / "data" / "cuboid_single.nc"
 TC1 = (EXAMPLES / "tc1.yaml").read_text()
 DOFS = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
-SOURCES = {"hydrostatic", "radiation", "excitation", "connections", "damping", "user", "drift", "sum_frequency"}
+SOURCES = {"hydrostatic", "radiation", "excitation", "connections", "damping", "user", "drift", "sum_frequency",
+           "current", "wind"}
 DURATION, INTERVAL = 20.0, 0.5
 
 
@@ -109,7 +110,7 @@ def test_version(capsys):
 def test_run_writes_the_documented_results_file(run_output, case_file):
     results, _, _ = run_output
     with xr.open_dataset(results) as ds:
-        assert set(ds.data_vars) == {"motion", "velocity", "wave_elevation", "connection_force", "force",
+        assert set(ds.data_vars) == {"motion", "velocity", "wave_elevation", "wind_speed", "connection_force", "force",
                                      "joint_force", "joint_motion", "joint_velocity", "line_tension", "fender_force",
                                      "fender_deflection", "event_time", "event_value"}
         assert {"time", "body", "dof", "connection", "source", "joint", "component", "line", "end", "fender",

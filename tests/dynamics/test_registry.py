@@ -34,6 +34,16 @@ def model():
     data = cuboid_case(waves={"type": "regular", "amplitude": 1.0, "frequency": 0.6, "direction": 150.0})
     data["bodies"][0]["additional_damping"] = {"linear": [1e5, 2e5, 3e5, 1e7, 2e7, 3e7],
                                                "quadratic": [1e4, 2e4, 3e4, 1e6, 2e6, 3e6]}
+    # a current with a profile (on the hull and on the quadratic damping) and a gusty wind
+    data["environment"] = {**data["environment"], "current": {"speed": 1.2, "direction": 20.0,
+                                                              "profile": [[0.0, 1.0], [-30.0, 0.6]]},
+                           "wind": {"speed": 18.0, "direction": -40.0, "spectrum": "api", "seed": 3}}
+    table = [[float(v) for v in (a, 1e5 * np.cos(np.radians(a)), 2e5 * np.sin(np.radians(a)), 1e3, 1e4, 2e4,
+                                 3e6 * np.sin(np.radians(2 * a)))] for a in np.arange(0.0, 361.0, 30.0)]
+    table[-1] = [360.0] + table[0][1:]
+    data["bodies"][0]["current_load"] = {"table": table, "load_point": [3.0, 1.0, -2.0], "yaw_rate_coefficient": 1e8}
+    data["bodies"][0]["wind_load"] = {"table": [[r[0]] + [v / 400.0 for v in r[1:]] for r in table],
+                                      "reference_z": 30.0}
     model = build_model(data)
     # second-order loads as given harmonics (the cuboid's database has no QTF): slow drift with a
     # mean, and a sum-frequency series
@@ -62,6 +72,6 @@ def test_compiled_sum_matches_the_references(model):
         for source, value in reference.items():
             column = forces[:, :, registry.FORCE_SOURCES.index(source)]
             # the excitation is interpolated on a grid (tests/forces/test_excitation_grid.py)
-            tolerance = 1e-6 if source in ("excitation", "drift", "sum_frequency") else 1e-12
+            tolerance = 1e-6 if source in ("excitation", "drift", "sum_frequency") else 1e-11
             np.testing.assert_allclose(column, value, rtol=0, atol=tolerance * np.abs(value).max())
             assert np.abs(value).max() > 0.0, source

@@ -43,9 +43,70 @@ class Environment(Strict):
     water_density: PositiveFloat = 1025.0
     gravity: PositiveFloat = 9.81
 
+    current: "Current | None" = None
+    wind: "Wind | None" = None
+
     @property
     def depth(self) -> float:
         return math.inf if self.water_depth == "infinite" else float(self.water_depth)
+
+
+class Current(Strict):
+    """A steady current: ``speed`` [m/s] at the surface, ``direction`` [deg] where it goes
+    (counter-clockwise from +x, the waves' convention) and an optional ``profile``, rows
+    ``[z, factor]`` (z [m] <= 0, ordered in z; the speed at z is ``speed * factor``,
+    interpolated linearly, held constant beyond the first and last rows)."""
+
+    speed: NonNegativeFloat
+    direction: FiniteFloat = 0.0
+    profile: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]],
+                       Field(min_length=1)] | None = None
+
+    @field_validator("profile")
+    @classmethod
+    def _ordered(cls, value):
+        if value is None:
+            return value
+        z = [row[0] for row in value]
+        above = [v for v in z if v > 0.0]
+        if above:
+            raise ValueError(f"profile depths z must be at or below the still-water surface (z <= 0 m); "
+                             f"got z = {above[0]}")
+        if any(row[1] < 0.0 for row in value):
+            raise ValueError("profile factors must be >= 0")
+        steps = [b - a for a, b in zip(z, z[1:])]
+        if steps and not (all(d < 0 for d in steps) or all(d > 0 for d in steps)):
+            raise ValueError(f"profile rows must be ordered in z (strictly decreasing or increasing); got z = {z}")
+        return value
+
+
+class WindProfileSpec(Strict):
+    """The mean wind profile: ``power`` law ``U(z) = U_r (z / z_r)^exponent``, ``log`` law
+    ``U(z) = U_r ln(z / z0) / ln(z_r / z0)`` (``roughness`` z0 [m]), or ``npd`` (ISO 19901-1)."""
+
+    type: Literal["power", "log", "npd"] = "power"
+    exponent: Annotated[float, Field(gt=0, lt=1), NotBoolean] = 0.12
+    roughness: PositiveFloat = 0.0001
+
+
+class Wind(Strict):
+    """Wind: 1-hour mean ``speed`` [m/s] at ``reference_height`` [m above still water],
+    ``direction`` [deg] where it goes (counter-clockwise from +x), a gust ``spectrum`` (``none``:
+    steady) with its random phases from ``seed``, the mean ``profile`` to other heights, air
+    density [kg/m^3]; the gust parameters ``turbulence_intensity`` (Kaimal; API's own rule if
+    omitted), ``surface_drag`` (kappa of Davenport and Harris) and ``frequency_max`` [Hz] (top of
+    the generated band)."""
+
+    speed: NonNegativeFloat
+    direction: FiniteFloat = 0.0
+    reference_height: PositiveFloat = 10.0
+    spectrum: Literal["none", "api", "npd", "davenport", "harris", "kaimal"] = "none"
+    seed: Annotated[int, Field(ge=0), NotBoolean] = 1
+    profile: WindProfileSpec = WindProfileSpec()
+    air_density: PositiveFloat = 1.225
+    turbulence_intensity: Annotated[float, Field(gt=0, lt=1), NotBoolean] | None = None
+    surface_drag: PositiveFloat = 0.002
+    frequency_max: PositiveFloat = 0.5
 
 
 # -- hydrodynamics ----------------------------------------------------------------------------
@@ -161,6 +222,44 @@ class AdditionalDamping(Strict):
     quadratic: Union[Vector6, Matrix6, None] = None
 
 
+class DimensionlessCoefficients(Strict):
+    """Scaling of dimensionless (OCIMF-style) hull-load coefficients C_k into the dimensional
+    ``c_k = 1/2 rho C_k A_k`` of the forces and ``c_k = 1/2 rho C_k A_m L`` of the moments:
+    ``density`` [kg/m^3] (default: the water's for a current load, the air's for a wind load),
+    ``areas`` [A_x, A_y, A_z] [m^2] of the three forces, ``moment_area`` A_m [m^2] (default A_y,
+    OCIMF's lateral area) and ``length`` L [m] (OCIMF: length between perpendiculars)."""
+
+    density: PositiveFloat | None = None
+    areas: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)]
+    moment_area: PositiveFloat | None = None
+    length: PositiveFloat
+
+
+class HullLoad(Strict):
+    """Current or wind load coefficients of a body against the direction of the relative flow.
+
+    ``table``: rows ``[angle, c_x, c_y, c_z, c_mx, c_my, c_mz]`` (or the path of a CSV file of
+    such rows, an optional header line) with the angle [deg] in which the relative flow goes,
+    counter-clockwise from the body's x axis, spanning 360 deg (0 to 360, -180 to 180, ...), or
+    0 to 180 deg with ``symmetric: true`` (mirrored about the body's x-z plane); the load is
+    ``F_k = c_k |u_rel|^2`` [N/(m/s)^2, N m/(m/s)^2] in the body's heading axes about
+    ``load_point`` (body axes relative to the CoG [m]; default the CoG). ``dimensionless``:
+    the table holds OCIMF-style coefficients (scaled as described there). ``reference_z`` [m]:
+    the height at which the flow speed is taken (wind: default ``reference_height``; current:
+    default 0, the surface). ``yaw_rate_coefficient`` [N m s^2]: a yaw moment
+    ``-c_r |r| r`` of the yaw rate r. ``relative_velocity``: the flow relative to the body's
+    velocity (default) or to the earth."""
+
+    table: Union[Annotated[list[Annotated[list[FiniteFloat], Field(min_length=7, max_length=7)]],
+                           Field(min_length=2)], str]
+    symmetric: bool = False
+    dimensionless: DimensionlessCoefficients | None = None
+    load_point: Vector3 | None = None
+    reference_z: FiniteFloat | None = None
+    yaw_rate_coefficient: NonNegativeFloat = 0.0
+    relative_velocity: bool = True
+
+
 class InitialConditions(Strict):
     """Offsets from the rest position at t = 0: displacement (x, y, z [m], roll, pitch, yaw
     Euler angles [deg]) and velocity (u, v, w [m/s] of the CoG and the angular velocity about
@@ -185,6 +284,8 @@ class Body(Strict):
     initial_conditions: InitialConditions | None = None
     dry: bool = False
     fixed: bool = False
+    current_load: HullLoad | None = None
+    wind_load: HullLoad | None = None
 
     @field_validator("radii_of_gyration")
     @classmethod
@@ -626,6 +727,9 @@ class Simulation(Strict):
             raise ValueError(
                 f"output_interval ({self.output_interval} s) is longer than duration ({self.duration} s)")
         return self
+
+
+Environment.model_rebuild()
 
 
 class Case(Strict):

@@ -43,7 +43,7 @@ from numba import njit
 
 from ..constraints import joint_kernels
 from ..constraints.joints import joint_actuator_force
-from ..forces import damping, excitation_grid, fenders, hawsers, hydrostatic, springs
+from ..forces import current_and_wind, damping, excitation_grid, fenders, hawsers, hydrostatic, springs
 from ..forces.excitation import excitation_force
 
 from ..lines.catenary_force import accumulate_catenary, catenary_forces
@@ -51,14 +51,14 @@ from ..lines.catenary_force import new_state as new_catenary_state
 from ..lines.catenary_force import pack as pack_catenary
 
 FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user",
-                                   "drift", "sum_frequency")
+                                   "drift", "sum_frequency", "current", "wind")
 """Names of the force contributions in ``force(time, body, dof, source)``, in the order of the
 last axis of every force array (B, 6, N_SOURCES)."""
 
 N_SOURCES = len(FORCE_SOURCES)
-HYDROSTATIC, RADIATION, EXCITATION, CONNECTIONS, DAMPING, USER, DRIFT, SUM_FREQUENCY = (
+HYDROSTATIC, RADIATION, EXCITATION, CONNECTIONS, DAMPING, USER, DRIFT, SUM_FREQUENCY, CURRENT, WIND = (
     FORCE_SOURCES.index(name) for name in ("hydrostatic", "radiation", "excitation", "connections", "damping", "user",
-                                           "drift", "sum_frequency"))
+                                           "drift", "sum_frequency", "current", "wind"))
 """Indices of the sources in :data:`FORCE_SOURCES` (the only place they are written)."""
 
 
@@ -126,6 +126,15 @@ FORCE_KINDS: tuple[ForceKind, ...] = (
               lambda model, t, kinematics, run: excitation_force(model.second_order_loads.sum_frequency,
                                                                  t).reshape(-1, 6),
               excitation_grid.accumulate_excitation),
+    # hull loads of the current and the wind: one kernel, one record type, two flows
+    ForceKind("current", "current", lambda model: current_and_wind.pack(model.current_loads),
+              lambda model: current_and_wind.new_state(model.current_loads),
+              lambda model, t, kinematics, run: current_and_wind.flow_load(model.current_loads, t, kinematics),
+              current_and_wind.accumulate_flow_load),
+    ForceKind("wind", "wind", lambda model: current_and_wind.pack(model.wind_loads),
+              lambda model: current_and_wind.new_state(model.wind_loads),
+              lambda model, t, kinematics, run: current_and_wind.flow_load(model.wind_loads, t, kinematics),
+              current_and_wind.accumulate_flow_load),
 )
 """The registered force kinds, in the order they are summed (module docstring)."""
 
@@ -170,9 +179,11 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
         states.joints
     s_hawsers, s_fenders, s_damping, s_catenary = states.hawsers, states.fenders, states.damping, states.catenary
     s_drift, s_sum_frequency = states.drift, states.sum_frequency
+    a_current, a_wind, s_current, s_wind = arrays.current, arrays.wind, states.current, states.wind
     f_hydrostatic, f_excitation = forces[:, :, HYDROSTATIC], forces[:, :, EXCITATION]
     f_connections, f_damping = forces[:, :, CONNECTIONS], forces[:, :, DAMPING]
     f_drift, f_sum_frequency = forces[:, :, DRIFT], forces[:, :, SUM_FREQUENCY]
+    f_current, f_wind = forces[:, :, CURRENT], forces[:, :, WIND]
     hydrostatic.accumulate_hydrostatic(a_hydrostatic, s_hydrostatic, t, position, rotation, velocity, f_hydrostatic)
     excitation_grid.accumulate_excitation(a_excitation, s_excitation, t, position, rotation, velocity, f_excitation)
     springs.accumulate_springs(a_springs, s_springs, t, position, rotation, velocity, f_connections)
@@ -184,3 +195,5 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
     excitation_grid.accumulate_excitation(a_drift, s_drift, t, position, rotation, velocity, f_drift)
     excitation_grid.accumulate_excitation(a_sum_frequency, s_sum_frequency, t, position, rotation, velocity,
                                           f_sum_frequency)
+    current_and_wind.accumulate_flow_load(a_current, s_current, t, position, rotation, velocity, f_current)
+    current_and_wind.accumulate_flow_load(a_wind, s_wind, t, position, rotation, velocity, f_wind)

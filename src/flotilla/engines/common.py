@@ -123,7 +123,8 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
                          joint_motion=joint_coordinate, joint_velocity=joint_rate,
                          line_names=tuple(line_names) + model.hawsers.names, line_tension=line_tensions,
                          fender_names=model.fenders.names, fender_force=contacts["fender_force"],
-                         fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log))
+                         fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log),
+                         wind_speed=model.wind_loads.speed(output_times))
 
 
 def output_grid(settings) -> np.ndarray:

@@ -134,6 +134,17 @@ class ExcitationGrid:
         """(N + 1,) grid times ``j dt`` [s]."""
         return np.arange(self.n_intervals + 1) * self.time_step
 
+    def evaluate_many(self, times) -> np.ndarray:
+        """:meth:`evaluate` at every time of ``times`` (m,) [s]: (m, n), vectorised."""
+        dt = self.time_step
+        x = np.asarray(times, dtype=float).reshape(-1) / dt
+        i = np.clip(np.floor(x).astype(np.int64), 0, self.n_intervals - 1)
+        tau = (x - i)[:, None]
+        v0, v1 = self.values[i], self.values[i + 1]
+        d0, d1 = self.derivatives[i] * dt, self.derivatives[i + 1] * dt
+        return (v0 + tau * (d0 + tau * ((3.0 * (v1 - v0) - 2.0 * d0 - d1)
+                                        + tau * (2.0 * (v0 - v1) + d0 + d1))))
+
     def evaluate(self, t: float) -> np.ndarray:
         """(n,) un-ramped force ``G(t)`` by cubic Hermite interpolation (reference version).
 

@@ -8,8 +8,12 @@ equilibrium``, ``Model.equilibrium``)::
 
 with ``x(t) = Re(X exp(-i w t))`` (Flotilla's phasor convention). ``K`` is the Jacobian of the
 time domain's own position-dependent forces (hydrostatics and springs, including the
-geometric stiffness of pretensioned springs) taken by central differences at rest, so both
-domains share one description. Quadratic damping and user forces are not linearised.
+geometric stiffness of pretensioned springs, and the heading dependence of the current's and
+the mean wind's hull loads) taken by central differences at rest, so both domains share one
+description. ``B_lin`` holds the additional linear damping and the drag linearised about the
+current (the quadratic damping and the hull loads' dependence on the body's velocity,
+:func:`damping_matrix`); without a current the quadratic damping is not linearised, nor are
+the gusts or user forces.
 
 Joints (``flotilla.constraints``): the motions are restricted to the null space of the
 constraint Jacobian at rest, ``x = N xi`` with ``J0 N = 0`` (orthonormal ``N`` from the SVD), and
@@ -32,6 +36,7 @@ import xarray as xr
 from ..conventions import DOF_NAMES, quaternion_from_matrix, quaternion_to_matrix, skew
 from ..kinematics import Kinematics
 from ..errors import LeftOutWarning, ModelError
+from ..forces.current_and_wind import flow_load
 from ..forces.hydrostatic import hydrostatic_force
 from ..forces.springs import spring_force
 from ..lines.catenary_force import catenary_forces
@@ -43,6 +48,7 @@ from ..statics.start import apply_start
 
 TRANSLATION_STEP = 1e-4   # m, finite-difference step for translations
 ROTATION_STEP = 1e-6      # rad, finite-difference step for rotations
+VELOCITY_STEP = 1e-3      # m/s and rad/s, finite-difference step of the joint dampers and hull loads
 
 
 def _rotation(theta: np.ndarray) -> np.ndarray:
@@ -73,6 +79,9 @@ def position_forces(model: Model, displacement: np.ndarray) -> np.ndarray:
     """
     kinematics = _kinematics_at(model, displacement)
     total = hydrostatic_force(model.hydrostatics, kinematics) + spring_force(model.springs, kinematics)
+    for flow in (model.current_loads, model.wind_loads.steady()):   # their heading: the weathervane stiffness
+        if flow.active:
+            total = total + flow_load(flow, 0.0, kinematics)
     if model.catenaries.count:
         total = total + catenary_forces(model.catenaries, kinematics)[0]
     if model.hawsers.count or model.fenders.count:     # at rest: no line broken, no velocity
@@ -95,16 +104,30 @@ def stiffness_matrix(model: Model) -> np.ndarray:
 
 
 def damping_matrix(model: Model) -> np.ndarray:
-    """Additional linear damping (6B, 6B), block diagonal."""
+    """Additional linear damping (6B, 6B) and the drag linearised about the current: the
+    quadratic damping's ``2 B_quad abs(u_c)`` (its exact derivative at rest in the current
+    ``u_c``; zero without a current) and ``-dF/dnu`` of the current's and the mean wind's hull
+    loads at the linearisation point (central differences in the velocities)."""
     n = model.n_dofs
     B = np.zeros((n, n))
+    current = model.damping.current_velocity
     for b in range(model.n_bodies):
-        B[6 * b:6 * b + 6, 6 * b:6 * b + 6] = model.damping.linear[b]
+        B[6 * b:6 * b + 6, 6 * b:6 * b + 6] = (model.damping.linear[b]
+                                               + 2.0 * model.damping.quadratic[b] * np.abs(current[b])[None, :])
+    flows = [flow for flow in (model.current_loads, model.wind_loads.steady()) if flow.active]
+    if flows:
+        def load(v):
+            kinematics = _kinematics_at(model, np.zeros(n), v)
+            return sum(flow_load(flow, 0.0, kinematics) for flow in flows).ravel()
+
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = VELOCITY_STEP
+            B[:, j] -= (load(e) - load(-e)) / (2 * VELOCITY_STEP)
     return B
 
 
 # -- joints --------------------------------------------------------------------------------------
-VELOCITY_STEP = 1e-3      # m/s and rad/s, finite-difference step of the joint dampers (linear)
 
 
 def _kinematics_at(model: Model, displacement: np.ndarray, velocity: np.ndarray | None = None) -> Kinematics:

@@ -33,6 +33,7 @@ from ..waves.wave_field import (WaveComponents, given_components, irregular_wave
                                 still_water)
 from ..constraints.joints import JointModel
 from .model import Model, RadiationKernel, SimulationSettings
+from .flow_case import compile_flows, current_velocities
 from .second_order_case import BodyPlacement, compile_second_order
 from .moordyn_case import compile_moordyn
 from .contact_case import compile_fenders, compile_hawsers
@@ -677,6 +678,7 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
                                           f"bodies[{i}].additional_damping.quadratic") for i, b in enumerate(case.bodies)])
 
     rest = np.array([b.center_of_gravity for b in case.bodies], dtype=float)
+    current, wind = compile_flows(loaded, rest)
     displacement = np.array([(b.initial_conditions.displacement if b.initial_conditions else [0.0] * 6)
                              for b in case.bodies], dtype=float)
     velocity = np.array([(b.initial_conditions.velocity if b.initial_conditions else [0.0] * 6)
@@ -696,8 +698,9 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
         water_density=case.environment.water_density, gravity=case.environment.gravity,
         water_depth=case.environment.depth,
         hydrostatics=hydrostatics, radiation=radiation, excitation=excitation, waves=waves,
-        damping=DampingModel(linear, quadratic), springs=springs, catenaries=catenaries, moordyn=moordyn,
-        hawsers=hawsers, fenders=fenders, second_order=second_order,
+        damping=DampingModel(linear, quadratic, current_velocities(case, rest)), springs=springs,
+        catenaries=catenaries, moordyn=moordyn,
+        hawsers=hawsers, fenders=fenders, second_order=second_order, current=current, wind=wind,
         settings=settings,
         hydro_database=_embed_database(db, n_bodies, wet) if db is not None else None,
         case_text=loaded.text,

@@ -13,6 +13,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..forces.current_and_wind import FlowLoadModel
 from ..forces.damping import DampingModel
 from ..forces.excitation import ExcitationModel
 from ..forces.fenders import FenderModel
@@ -134,6 +135,23 @@ class Model:
     second_order: SecondOrderLoads | None = None
     """The second-order wave loads (``forces.second_order``; ``model.second_order_case``); None:
     none (:attr:`second_order_loads` gives an empty one)."""
+
+    current: FlowLoadModel | None = None
+    """The current and the bodies' hull loads in it (``forces.current_and_wind``;
+    ``model.flow_case``); None: no current (:attr:`current_loads` gives an empty one)."""
+
+    wind: FlowLoadModel | None = None
+    """The wind, its gusts and the bodies' hull loads in it; None: no wind."""
+
+    @property
+    def current_loads(self) -> FlowLoadModel:
+        """:attr:`current`, or no current when it is None."""
+        return self.current if self.current is not None else FlowLoadModel.none("current", self.n_bodies)
+
+    @property
+    def wind_loads(self) -> FlowLoadModel:
+        """:attr:`wind`, or no wind when it is None."""
+        return self.wind if self.wind is not None else FlowLoadModel.none("wind", self.n_bodies)
 
     @property
     def second_order_loads(self) -> SecondOrderLoads:

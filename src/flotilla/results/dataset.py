@@ -43,7 +43,7 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                   line_names: tuple[str, ...] = (),
                   line_tension: np.ndarray | None = None, fender_names: tuple[str, ...] = (),
                   fender_force: np.ndarray | None = None, fender_deflection: np.ndarray | None = None,
-                  events: dict | None = None) -> xr.Dataset:
+                  events: dict | None = None, wind_speed: np.ndarray | None = None) -> xr.Dataset:
     """Assemble the results dataset; arrays as listed in docs/conventions.md (absent ones: zeros)."""
     n_joints = len(joint_names)
     if line_tension is None:
@@ -54,6 +54,7 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
         joint_motion = np.zeros((len(time), n_joints))
     if joint_velocity is None:
         joint_velocity = np.zeros((len(time), n_joints))
+    wind_speed = np.zeros(len(time)) if wind_speed is None else wind_speed
     n_fenders = len(fender_names)
     fender_force = np.zeros((len(time), n_fenders)) if fender_force is None else fender_force
     fender_deflection = np.zeros((len(time), n_fenders)) if fender_deflection is None else fender_deflection
@@ -70,6 +71,9 @@ def build_dataset(*, time: np.ndarray, body_names: tuple[str, ...], motion: np.n
                 "units": _per_dof_units(VELOCITY_UNITS)}),
             "wave_elevation": (("time",), wave_elevation, {
                 "long_name": "incident wave elevation at the global origin (ramp applied)", "units": "m"}),
+            "wind_speed": (("time",), np.reshape(wind_speed, len(time)), {
+                "long_name": "wind speed at the reference height at the global origin (gusts ramped; "
+                             "zero without wind)", "units": "m/s"}),
             "connection_force": (("time", "connection"), connection_force.reshape(len(time), len(connection_names)), {
                 "long_name": "connection tension (positive when stretched)", "units": "N"}),
             "force": (("time", "body", "dof", "source"), force, {

@@ -5,7 +5,8 @@ zero velocity, with the zero-mean wave loads left out (``DYNAMIC_SOURCES``):
 hydrostatics (buoyancy minus weight and the restoring), every connection (springs, catenary
 lines, joint springs, and whatever else ``applied_forces`` puts into ``connections``), the mean
 second-order drift of the case's sea (``forces.second_order``: the mean offset in a sea state;
-zero without ``hydrodynamics.second_order``) and the user force at ``time`` (default 0). No force is re-implemented here. MoorDyn lines are not part
+zero without ``hydrodynamics.second_order``), the current's and the mean wind's hull loads
+(``forces.current_and_wind``; gusts left out) and the user force at ``time`` (default 0). No force is re-implemented here. MoorDyn lines are not part
 of it (they only exist inside a running simulation): a warning says so.
 
 Unknowns: per body the CoG position and a small rotation vector (global axes) applied exactly to
@@ -51,14 +52,16 @@ from ..constraints.joints import _rotate_quaternions, constraint_terms
 from ..conventions import (DOF_NAMES, euler_from_rotation_matrix, quaternion_from_matrix,
                            quaternion_to_matrix, rotation_matrix_from_euler)
 from ..dynamics.equations import EquationsOfMotion
+from ..forces.current_and_wind import flow_load
 from ..kinematics import Kinematics
 from ..errors import LeftOutWarning, ModelError
 
 log = logging.getLogger(__name__)
 
-DYNAMIC_SOURCES: tuple[str, ...] = ("excitation", "drift", "sum_frequency")
+DYNAMIC_SOURCES: tuple[str, ...] = ("excitation", "drift", "sum_frequency", "wind")
 """Sources of ``applied_forces`` left out of the static force: the first-order waves and the
-sum-frequency force (zero mean) and the drift at one instant, replaced by its mean."""
+sum-frequency force (zero mean), the drift and the wind at one instant, replaced by the mean
+drift and the load of the mean wind (no gust)."""
 
 TRANSLATION_STEP = 1e-4
 ROTATION_STEP = 1e-6
@@ -87,6 +90,7 @@ class StaticForces:
         self.has_joints = model.joints.count > 0
         self._zero = np.zeros((model.n_bodies, 6))
         self._mean_drift = model.second_order_loads.mean_drift().reshape(model.n_bodies, 6)
+        self._mean_wind = model.wind_loads.steady()
 
     def kinematics(self, position: np.ndarray, quaternion: np.ndarray) -> Kinematics:
         return Kinematics(np.asarray(position, dtype=float), quaternion_to_matrix(quaternion), self._zero)
@@ -96,6 +100,7 @@ class StaticForces:
         forces = self.equations.applied_forces(self.time, self.kinematics(position, quaternion))
         static = {name: value for name, value in forces.items() if name not in DYNAMIC_SOURCES}
         static["drift"] = self._mean_drift
+        static["wind"] = flow_load(self._mean_wind, self.time, self.kinematics(position, quaternion))
         return static
 
     def constraints(self, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

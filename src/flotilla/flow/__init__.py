@@ -1,0 +1,2 @@
+"""Wind and current fields: mean wind profile, gust spectra and their random components, current
+profile."""

@@ -1,0 +1,243 @@
+"""Hull loads of the current and the wind, from load coefficients against the relative heading.
+
+For a flow (the current, or the wind) of speed ``U(t)`` going in the global direction ``d``
+(``environment.current`` / ``environment.wind``), body ``b`` with coefficients feels
+
+    u_rel = U(t) s_b (cos d, sin d) - v_b            (horizontal, global axes [m/s])
+    beta  = atan2(u_rel) - psi_b                      (where the relative flow goes, body axes)
+    f     = c_b(beta) |u_rel|^2                       (6 components, heading axes, about P_b)
+
+with ``s_b`` the flow's speed at the body's ``reference_z`` over ``U`` (current profile, wind
+profile), ``v_b`` the horizontal velocity of the CoG (total motion: wave-frequency motion
+included; zero with ``relative_velocity: false``), ``psi_b`` the heading of the body (the
+direction of its x axis projected on the horizontal plane) and ``c_b`` the table interpolated
+linearly and periodically in ``beta``. The heading axes are the body's x axis and the axis
+normal to it, both horizontal, and z up: the coefficients are OCIMF's (defined for an upright
+hull), so roll and pitch do not tilt the load. The load is rotated to global axes and its moment
+moved from the load point ``P_b`` to the CoG (``M_G = M_P + r_P x F``); a yaw-rate term
+``M_z = -c_r |r| r`` (r the yaw rate [rad/s]) adds the damping of the hull's yaw in still flow,
+which the table does not see.
+
+``U(t) = U_mean + ramp(t) u'(t)``: the mean (and the whole current) is steady from t = 0, so
+that a run starting from the static equilibrium (which includes them) starts at rest; the gusts
+``u'`` (``flow.gusts``) rise with the waves' ramp. ``u'`` is synthesised once on a time grid
+(``forces.excitation_grid``) and interpolated by both engines.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numba import njit
+
+from ..kinematics import Kinematics
+from ..waves.ramp import smooth_ramp
+from .excitation_grid import ExcitationGrid, evaluate_grid, smooth_ramp_scalar
+
+FLOW_NAMES: tuple[str, ...] = ("current", "wind")
+"""The flows with hull loads; each is a force source of the same name (``dynamics.registry``)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FlowLoadModel:
+    """One flow and the hull loads of the bodies in it.
+
+    Attributes
+    ----------
+    name : "current" or "wind".
+    direction : where the flow goes [rad], counter-clockwise from +x.
+    mean_speed : steady speed U_mean [m/s] (current: at the surface; wind: 1-hour mean at the
+        reference height).
+    gust : the un-ramped gust u'(t) [m/s] on a time grid (one column), or None (steady flow).
+    ramp_duration : the gusts' start-up ramp [s].
+    speed_factor : (B,) the flow's speed at each body's reference height over U.
+    angles : (B, n_a) [rad] each body's table angles, increasing over one period from
+        ``angles[b, 0]`` to ``angles[b, 0] + 2 pi`` (padded after ``counts[b]`` rows).
+    counts : (B,) rows of each body's table (0: no load on that body).
+    coefficients : (B, n_a, 6) [N/(m/s)^2, N m/(m/s)^2] c_x, c_y, c_z, c_mx, c_my, c_mz in
+        heading axes about the load point.
+    load_point : (B, 3) [m] load point in body axes relative to the CoG.
+    yaw_rate : (B,) [N m s^2] yaw-rate coefficient c_r.
+    relative : (B,) bool, the flow relative to the body's velocity.
+    """
+
+    name: str
+    direction: float
+    mean_speed: float
+    gust: ExcitationGrid | None
+    ramp_duration: float
+    speed_factor: np.ndarray
+    angles: np.ndarray
+    counts: np.ndarray
+    coefficients: np.ndarray
+    load_point: np.ndarray
+    yaw_rate: np.ndarray
+    relative: np.ndarray
+
+    @classmethod
+    def none(cls, name: str, n_bodies: int) -> "FlowLoadModel":
+        """No flow and no load."""
+        return cls(name=name, direction=0.0, mean_speed=0.0, gust=None, ramp_duration=0.0,
+                   speed_factor=np.ones(n_bodies), angles=np.zeros((n_bodies, 2)),
+                   counts=np.zeros(n_bodies, dtype=np.int64), coefficients=np.zeros((n_bodies, 2, 6)),
+                   load_point=np.zeros((n_bodies, 3)), yaw_rate=np.zeros(n_bodies),
+                   relative=np.ones(n_bodies, dtype=bool))
+
+    @property
+    def active(self) -> bool:
+        """True if some body has a load in a flow that moves (or may, with gusts)."""
+        return bool(np.any(self.counts > 0)) and (self.mean_speed > 0.0 or self.gust is not None)
+
+    def steady(self) -> "FlowLoadModel":
+        """The same flow without its gusts (the static equilibrium's mean flow)."""
+        return replace(self, gust=None)
+
+    def speed(self, t) -> np.ndarray | float:
+        """U(t) [m/s] at the reference height (wind) or surface (current), ramped gusts included;
+        ``t`` [s] scalar or array."""
+        times = np.asarray(t, dtype=float)
+        if self.gust is None:
+            return np.full(times.shape, self.mean_speed) if times.ndim else self.mean_speed
+        gust = self.gust.evaluate_many(np.atleast_1d(times))[:, 0]
+        value = self.mean_speed + smooth_ramp(np.atleast_1d(times), self.ramp_duration) * gust
+        return value if times.ndim else float(value[0])
+
+
+def flow_load(model: FlowLoadModel, t: float, kinematics: Kinematics) -> np.ndarray:
+    """(B, 6) hull load of the flow [N, N m] about the CoGs, global axes, at time ``t`` [s]."""
+    n_bodies = kinematics.position.shape[0]
+    out = np.zeros((n_bodies, 6))
+    if not model.active:
+        return out
+    speed = model.speed(t)
+    rotation, velocity = kinematics.rotation, kinematics.velocity
+    for b in np.flatnonzero(model.counts > 0):
+        flow = speed * model.speed_factor[b] * np.array([math.cos(model.direction), math.sin(model.direction)])
+        relative = flow - velocity[b, :2] if model.relative[b] else flow
+        psi = math.atan2(rotation[b, 1, 0], rotation[b, 0, 0])
+        beta = math.atan2(relative[1], relative[0]) - psi
+        n = model.counts[b]
+        angles = model.angles[b, :n]
+        c = np.array([np.interp(beta, angles, model.coefficients[b, :n, k], period=2 * math.pi) for k in range(6)])
+        c *= relative @ relative
+        heading = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0],
+                            [0.0, 0.0, 1.0]])
+        force, moment = heading @ c[:3], heading @ c[3:]
+        arm = rotation[b] @ model.load_point[b]
+        moment = moment + np.cross(arm, force)
+        r = velocity[b, 5]
+        moment[2] -= model.yaw_rate[b] * abs(r) * r
+        out[b, :3] += force
+        out[b, 3:] += moment
+    return out
+
+
+# -- compiled ------------------------------------------------------------------------------------
+FlowLoadArrays = namedtuple("FlowLoadArrays", [
+    "active", "direction", "mean_speed", "gusty", "gust_values", "gust_derivatives", "gust_time_step",
+    "ramp_duration", "speed_factor", "angles", "counts", "coefficients", "load_point", "yaw_rate", "relative"])
+"""A flow's hull loads in the compiled model (:func:`pack`): ``active`` (bool, any load),
+``direction`` (2,) the flow's unit vector (cos d, sin d), ``mean_speed`` [m/s], ``gusty`` (bool)
+with the gust grid ``gust_values`` / ``gust_derivatives`` (N + 1, 1) [m/s, m/s^2] on
+``j gust_time_step`` [s] (zeros (2, 1) when steady) and its ``ramp_duration`` [s]; the
+per-body arrays of :class:`FlowLoadModel` (``counts`` int64, ``relative`` bool)."""
+
+FlowLoadState = namedtuple("FlowLoadState", ["gust"])
+"""A flow's run state: ``gust`` (1,) [m/s] work array (the un-ramped gust of the last call)."""
+
+
+def pack(model: FlowLoadModel) -> FlowLoadArrays:
+    """The :data:`FlowLoadArrays` of ``model``."""
+    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    if model.gust is not None:
+        values, derivatives, step = model.gust.values, model.gust.derivatives, model.gust.time_step
+    else:
+        values, derivatives, step = np.zeros((2, 1)), np.zeros((2, 1)), 1.0
+    return FlowLoadArrays(
+        active=model.active, direction=f8([math.cos(model.direction), math.sin(model.direction)]),
+        mean_speed=float(model.mean_speed), gusty=model.gust is not None, gust_values=f8(values),
+        gust_derivatives=f8(derivatives), gust_time_step=float(step), ramp_duration=float(model.ramp_duration),
+        speed_factor=f8(model.speed_factor), angles=f8(model.angles),
+        counts=np.ascontiguousarray(model.counts, dtype=np.int64), coefficients=f8(model.coefficients),
+        load_point=f8(model.load_point), yaw_rate=f8(model.yaw_rate),
+        relative=np.ascontiguousarray(model.relative, dtype=np.bool_))
+
+
+def new_state(model: FlowLoadModel) -> FlowLoadState:
+    """A fresh :data:`FlowLoadState`."""
+    return FlowLoadState(gust=np.zeros(1))
+
+
+@njit(cache=True)
+def _interval(angles, n, beta):
+    """Index i of the table interval [angles[i], angles[i + 1]) holding beta (already brought
+    into [angles[0], angles[0] + 2 pi)), by bisection over the first n angles."""
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if angles[mid] <= beta:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
+    """Compiled :func:`flow_load` (the force kinds' signature, ``dynamics.registry``): adds the
+    flow's hull loads at t [s] to ``out`` (B, 6) [N, N m]; rotation (B, 3, 3), velocity (B, 6)
+    [m/s, rad/s]; position is not used."""
+    active, direction, mean_speed, gusty = flow.active, flow.direction, flow.mean_speed, flow.gusty
+    gust_values, gust_derivatives, gust_time_step = flow.gust_values, flow.gust_derivatives, flow.gust_time_step
+    ramp_duration, speed_factor, angles, counts = flow.ramp_duration, flow.speed_factor, flow.angles, flow.counts
+    coefficients, load_point, yaw_rate, relative = flow.coefficients, flow.load_point, flow.yaw_rate, flow.relative
+    gust = state.gust
+    if not active:
+        return
+    speed = mean_speed
+    if gusty:
+        evaluate_grid(gust_values, gust_derivatives, gust_time_step, t, gust)
+        speed += smooth_ramp_scalar(t, ramp_duration) * gust[0]
+    two_pi = 2.0 * np.pi
+    for b in range(out.shape[0]):
+        n = counts[b]
+        if n == 0:
+            continue
+        ux = speed * speed_factor[b] * direction[0]
+        uy = speed * speed_factor[b] * direction[1]
+        if relative[b]:
+            ux -= velocity[b, 0]
+            uy -= velocity[b, 1]
+        speed2 = ux * ux + uy * uy
+        if speed2 == 0.0 and yaw_rate[b] == 0.0:
+            continue
+        S = rotation[b]
+        psi = math.atan2(S[1, 0], S[0, 0])
+        start = angles[b, 0]
+        beta = math.atan2(uy, ux) - psi - start
+        beta = start + (beta - two_pi * math.floor(beta / two_pi))
+        i = _interval(angles[b], n, beta)
+        w = (beta - angles[b, i]) / (angles[b, i + 1] - angles[b, i])
+        cp, sp = math.cos(psi), math.sin(psi)
+        c0 = (coefficients[b, i, 0] + w * (coefficients[b, i + 1, 0] - coefficients[b, i, 0])) * speed2
+        c1 = (coefficients[b, i, 1] + w * (coefficients[b, i + 1, 1] - coefficients[b, i, 1])) * speed2
+        c2 = (coefficients[b, i, 2] + w * (coefficients[b, i + 1, 2] - coefficients[b, i, 2])) * speed2
+        c3 = (coefficients[b, i, 3] + w * (coefficients[b, i + 1, 3] - coefficients[b, i, 3])) * speed2
+        c4 = (coefficients[b, i, 4] + w * (coefficients[b, i + 1, 4] - coefficients[b, i, 4])) * speed2
+        c5 = (coefficients[b, i, 5] + w * (coefficients[b, i + 1, 5] - coefficients[b, i, 5])) * speed2
+        f0, f1, f2 = cp * c0 - sp * c1, sp * c0 + cp * c1, c2
+        m0, m1, m2 = cp * c3 - sp * c4, sp * c3 + cp * c4, c5
+        p = load_point[b]
+        a0 = S[0, 0] * p[0] + S[0, 1] * p[1] + S[0, 2] * p[2]
+        a1 = S[1, 0] * p[0] + S[1, 1] * p[1] + S[1, 2] * p[2]
+        a2 = S[2, 0] * p[0] + S[2, 1] * p[1] + S[2, 2] * p[2]
+        r = velocity[b, 5]
+        out[b, 0] += f0
+        out[b, 1] += f1
+        out[b, 2] += f2
+        out[b, 3] += m0 + a1 * f2 - a2 * f1
+        out[b, 4] += m1 + a2 * f0 - a0 * f2
+        out[b, 5] += m2 + a0 * f1 - a1 * f0 - yaw_rate[b] * abs(r) * r
