@@ -151,3 +151,29 @@ def test_frequency_domain_linearises_the_drag_about_the_current():
     # the side force of the table is zero at every angle: no sway damping from the hull load, only
     # the quadratic damping's 2 B_q |u_y| = 0 (the current goes along x)
     np.testing.assert_allclose(B[1, 1], 0.0, atol=1e-6 * c)
+
+
+def test_moordyn_line_across_a_current_passes_half_its_drag_to_each_end():
+    # a taut line between a fixed body and an anchor at the same depth, the current across it:
+    # by symmetry each end takes half of the drag 1/2 rho C_dn d U^2 L (MoorDyn's own Morison drag
+    # on the nodes); the sag and the deflection (< 1 m over 100 m) change the normal velocity by
+    # less than 1e-3, MoorDyn's lumped ends and the settling residual by about 1 %: tolerance 3 %
+    pytest.importorskip("moordyn")
+    rho, U, d, cdn, span = 1025.0, 1.0, 0.1, 1.2, 100.0
+    data = {
+        "name": "line_in_current",
+        "environment": {"water_depth": 50.0, "water_density": rho, "gravity": 9.81,
+                        "current": {"speed": U, "direction": 90.0}},
+        "bodies": [{"name": "post", "mass": 1.0e6, "center_of_gravity": [0.0, 0.0, -10.0],
+                    "radii_of_gyration": [5.0, 5.0, 5.0], "dry": True, "fixed": True}],
+        "moordyn": {"line_types": [{"name": "wire", "diameter": d, "mass_per_length": 9.0, "ea": 1.0e7,
+                                    "cdn": cdn, "cdt": 0.0}],
+                    "lines": [{"name": "across", "type": "wire", "body": "post", "fairlead": [0.0, 0.0, -10.0],
+                               "anchor": [span, 0.0, -10.0], "length": 0.99 * span, "segments": 10}],
+                    "options": {"dtM": 0.0005}, "coupling_interval": 0.05, "settle_time": 20.0},
+        "simulation": {"duration": 10.0, "output_interval": 0.5},
+    }
+    results = simulate(build_model(data))
+    sway = results["force"].sel(body="post", dof="sway", source="connections").values
+    drag = 0.5 * rho * cdn * d * U ** 2 * span
+    np.testing.assert_allclose(sway[-5:].mean(), drag / 2, rtol=0.03)

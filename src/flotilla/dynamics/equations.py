@@ -120,6 +120,8 @@ class EquationsOfMotion:
         self._moordyn_folder = tempfile.TemporaryDirectory(prefix="flotilla-moordyn-")
         copy = Path(self._moordyn_folder.name) / coupling.file_name
         copy.write_text(coupling.input_text)
+        for name, text in coupling.extra_files:
+            (Path(self._moordyn_folder.name) / name).write_text(text)
         self.mooring = MoorDynSystem(copy, body_indices=list(coupling.body_indices))
         kinematics = self.layout.kinematics(y0)
         settle = coupling.settle_time

@@ -19,8 +19,8 @@ from ..case.schema import Body, CatenaryConnection, Case, ComponentsWave, Regula
 from ..lines.catenary import LineSegment
 from ..lines.catenary_force import CatenaryLine, CatenaryLineModel
 from ..conventions import quaternion_from_euler
-from ..errors import (CaseFileError, FlotillaError, HydroDataError, MassBalanceWarning, ModelError, PlacementWarning,
-                      RadiationWarning, WaveSpectrumWarning)
+from ..errors import (CaseFileError, FlotillaError, HydroDataError, LeftOutWarning, MassBalanceWarning, ModelError,
+                      PlacementWarning, RadiationWarning, WaveSpectrumWarning)
 from ..forces.damping import DampingModel
 from ..forces.excitation import ExcitationModel
 from ..forces.hydrostatic import HydrostaticModel
@@ -679,6 +679,9 @@ def compile_case(loaded: LoadedCase, *, database: HydroDatabase | None = None,
 
     rest = np.array([b.center_of_gravity for b in case.bodies], dtype=float)
     current, wind = compile_flows(loaded, rest)
+    if case.environment.current is not None and case.environment.current.speed > 0.0 and catenaries.count:
+        warnings.warn("environment.current: the catenary lines do not see the current (their drag is left "
+                      "out; MoorDyn lines do see it)", LeftOutWarning, stacklevel=2)
     displacement = np.array([(b.initial_conditions.displacement if b.initial_conditions else [0.0] * 6)
                              for b in case.bodies], dtype=float)
     velocity = np.array([(b.initial_conditions.velocity if b.initial_conditions else [0.0] * 6)

@@ -195,7 +195,9 @@ class MoorDynCoupling:
     """MoorDyn coupling of a model: the text of the MoorDyn v2 input and the file name it is
     written to when a run starts (in a temporary folder), model indices of the coupled bodies
     (in MoorDyn's body order), coupling interval [s], and the line names (None: MoorDyn's
-    numbering, ``moordyn_line1``, ...), settling time [s] before t = 0 with the bodies held."""
+    numbering, ``moordyn_line1``, ...), settling time [s] before t = 0 with the bodies held,
+    and other files (name, text) written beside the input (the current's
+    ``current_profile.txt``)."""
 
     input_text: str
     file_name: str
@@ -203,3 +205,4 @@ class MoorDynCoupling:
     coupling_interval: float
     line_names: tuple[str, ...] | None = None
     settle_time: float = 0.0
+    extra_files: tuple[tuple[str, str], ...] = ()

@@ -6,6 +6,12 @@ Either the user's MoorDyn v2 input file (read as text; its coupled bodies are th
 Flotilla body that lines attach to (in case order, reference point at the CoG, so fairleads are
 given in body axes relative to the CoG), one fixed point per anchor, one coupled point per
 fairlead, lines numbered in case order; water density, gravity and depth from ``environment``.
+
+A current (``environment.current``) reaches the lines through MoorDyn's own steady current
+input (``Currents 1`` and a ``current_profile.txt`` beside the input, velocities at the profile's
+depths from the surface to the seabed), so MoorDyn applies its Morison drag to the lines' motion
+relative to it. A user's input file gets the option added to its OPTIONS section; one that sets
+``Currents`` itself is refused.
 """
 
 from __future__ import annotations
@@ -17,7 +23,51 @@ import numpy as np
 from ..case.load import LoadedCase, body_index
 from ..errors import CaseFileError
 from ..lines.moordyn_input import moordyn_input_text
+from .flow_case import current_speed_factor
 from .model import MoorDynCoupling
+
+CURRENT_FILE = "current_profile.txt"
+"""MoorDyn-C reads its steady current (``Currents 1``) from this file beside the input."""
+
+
+def current_profile_text(current, depth: float) -> str:
+    """MoorDyn's ``current_profile.txt`` for ``current`` (``case.schema.Current``): three header
+    lines, then rows ``z ux uy uz`` [m, m/s] at the profile's depths, the surface and the seabed
+    (MoorDyn interpolates linearly between rows and holds the end rows beyond them, as Flotilla's
+    profile does)."""
+    z = {0.0, -float(depth)}
+    if current.profile:
+        z.update(float(row[0]) for row in current.profile if row[0] >= -depth)
+    zs = np.array(sorted(z))
+    speed = current.speed * current_speed_factor(current, zs)
+    d = math.radians(current.direction)
+    rows = ["--------------------- MoorDyn steady currents File (written by Flotilla) ---------------------",
+            "Tabulated file with the water currents components",
+            "z (m), ux (m/s), uy (m/s), uz (m/s)"]
+    rows += [f"{zi:.10g} {u * math.cos(d):.10g} {u * math.sin(d):.10g} 0" for zi, u in zip(zs, speed)]
+    return "\n".join(rows) + "\n"
+
+
+def _with_current(text: str, loaded: LoadedCase, field: str) -> tuple[str, tuple[tuple[str, str], ...]]:
+    """The input text with ``Currents 1`` in its OPTIONS and the profile file, when the case has a
+    current (else unchanged)."""
+    env = loaded.case.environment
+    current = env.current
+    if current is None or current.speed == 0.0:
+        return text, ()
+    lines = text.splitlines()
+    header = next((k for k, line in enumerate(lines) if "OPTIONS" in line.upper() and "---" in line), None)
+    if header is None:
+        raise CaseFileError(field, "the MoorDyn input has no OPTIONS section to switch its current on "
+                            "(environment.current)", show_value=False)
+    end = next((k for k in range(header + 1, len(lines)) if "---" in lines[k]), len(lines))
+    for line in lines[header + 1:end]:
+        words = line.split()
+        if len(words) >= 2 and words[1].lower() == "currents":
+            raise CaseFileError(field, "the MoorDyn input sets 'Currents' itself; with environment.current "
+                                "Flotilla writes MoorDyn's current (remove one of them)", show_value=False)
+    lines.insert(header + 1, "1  Currents")
+    return "\n".join(lines) + "\n", ((CURRENT_FILE, current_profile_text(current, env.depth)),)
 
 
 def compile_moordyn(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling | None:
@@ -38,8 +88,12 @@ def _from_file(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling:
                             show_value=False)
     bodies = settings.bodies if settings.bodies is not None else [b.name for b in loaded.case.bodies if not b.dry]
     indices = tuple(body_index(names, name, f"moordyn.bodies[{k}]") for k, name in enumerate(bodies))
-    return MoorDynCoupling(path.read_text(errors="replace"), path.name, indices,
-                           float(settings.coupling_interval), settle_time=float(settings.settle_time))
+    if loaded.case.environment.current is not None and loaded.case.environment.water_depth == "infinite":
+        raise CaseFileError("environment.water_depth", "a current on MoorDyn lines needs a finite water depth [m]",
+                            show_value=False)
+    text, extra = _with_current(path.read_text(errors="replace"), loaded, "moordyn.input_file")
+    return MoorDynCoupling(text, path.name, indices, float(settings.coupling_interval),
+                           settle_time=float(settings.settle_time), extra_files=extra)
 
 
 def _from_lines(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling:
@@ -77,6 +131,7 @@ def _from_lines(loaded: LoadedCase, names: list[str]) -> MoorDynCoupling:
                                   title=f"Written by Flotilla for case {case.name!r}"[:200].replace("---", "-"))
     except ValueError as exc:
         raise CaseFileError("moordyn", str(exc), show_value=False) from None
+    text, extra = _with_current(text, loaded, "moordyn")
     return MoorDynCoupling(text, "mooring.dat", tuple(names.index(n) for n in coupled),
                            float(settings.coupling_interval), tuple(line.name for line in settings.lines),
-                           float(settings.settle_time))
+                           float(settings.settle_time), extra_files=extra)
