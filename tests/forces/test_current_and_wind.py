@@ -13,8 +13,21 @@ from flotilla.forces.excitation_grid import synthesise
 from flotilla.kinematics import Kinematics
 
 
+def _shield_arrays(pairs):
+    """FlowLoadModel's shield_* arrays of pairs (body, by, angles_deg, factors, range)."""
+    n_max = max([len(p[2]) for p in pairs], default=2)
+    angles, factors = np.zeros((len(pairs), n_max)), np.zeros((len(pairs), n_max))
+    for k, (_, _, a, f, _) in enumerate(pairs):
+        angles[k, :len(a)], factors[k, :len(a)] = np.radians(a), f
+        angles[k, len(a):] = np.radians(a[-1])
+    return dict(shield_body=np.array([p[0] for p in pairs], dtype=np.int64),
+                shield_by=np.array([p[1] for p in pairs], dtype=np.int64), shield_angles=angles,
+                shield_counts=np.array([len(p[2]) for p in pairs], dtype=np.int64), shield_factors=factors,
+                shield_range=np.array([p[4] for p in pairs], dtype=float))
+
+
 def _model(tables, direction=0.0, speed=1.5, gust=None, load_point=None, yaw_rate=None, relative=None,
-           factor=None, ramp=0.0):
+           factor=None, ramp=0.0, shields=()):
     """A FlowLoadModel over bodies with tables [(angles_deg, coefficients (n, 6))] (None: no load)."""
     n_bodies = len(tables)
     n_max = max(len(t[0]) for t in tables if t is not None)
@@ -33,7 +46,8 @@ def _model(tables, direction=0.0, speed=1.5, gust=None, load_point=None, yaw_rat
         angles=angles, counts=counts, coefficients=coefficients,
         load_point=np.zeros((n_bodies, 3)) if load_point is None else np.asarray(load_point, float),
         yaw_rate=np.zeros(n_bodies) if yaw_rate is None else np.asarray(yaw_rate, float),
-        relative=np.ones(n_bodies, bool) if relative is None else np.asarray(relative, bool))
+        relative=np.ones(n_bodies, bool) if relative is None else np.asarray(relative, bool),
+        **_shield_arrays(list(shields)))
 
 
 def _kinematics(euler=((0.0, 0.0, 0.0),), velocity=None):
@@ -116,9 +130,14 @@ def _random_case(rng, n_bodies=3, gusty=True):
         omega = np.linspace(0.05, 2.0, 40)
         amplitude = rng.normal(size=40) + 1j * rng.normal(size=40)
         gust = synthesise(omega, 0.1 * amplitude[:, None], 30.0)
+    factors = rng.uniform(0.2, 1.0, 7)
+    factors[-1] = factors[0]
+    shields = [(0, 1, np.linspace(-90.0, 270.0, 7), factors, 1e3), (0, 2, [0.0, 180.0, 360.0], [0.3, 1.0, 0.3], 50.0),
+               (2, 0, [0.0, 90.0, 360.0], [0.5, 0.9, 0.5], np.inf)]
     return _model(tables, direction=rng.uniform(0, 360), speed=3.0, gust=gust,
                   load_point=rng.normal(size=(n_bodies, 3)) * 5, yaw_rate=rng.uniform(0, 1e4, n_bodies),
-                  relative=rng.uniform(size=n_bodies) < 0.7, factor=rng.uniform(0.5, 1.5, n_bodies), ramp=10.0)
+                  relative=rng.uniform(size=n_bodies) < 0.7, factor=rng.uniform(0.5, 1.5, n_bodies), ramp=10.0,
+                  shields=shields)
 
 
 @pytest.mark.parametrize("gusty", [False, True])
@@ -129,6 +148,7 @@ def test_compiled_kernel_matches_the_reference_on_random_states(gusty):
     for _ in range(20):
         euler = rng.uniform(-1.0, 1.0, (3, 3)) * np.array([0.5, 0.5, 3.0])
         kin = _kinematics(euler, velocity=rng.normal(size=(3, 6)))
+        kin = Kinematics(rng.normal(size=(3, 3)) * 40.0, kin.rotation, kin.velocity)
         t = rng.uniform(0.0, 30.0)
         expected = flow_load(model, t, kin)
         out = np.zeros((3, 6))
@@ -145,3 +165,22 @@ def test_gusts_are_ramped_and_the_mean_is_steady():
     t = np.array([25.0, 31.0])
     np.testing.assert_allclose(model.speed(t), 10.0 + 2.0 * np.cos(0.3 * t), rtol=1e-6)
     assert model.steady().speed(31.0) == 10.0
+
+
+def test_shielding_reduces_the_load_of_a_body_in_the_lee():
+    # body 1 shielded by body 0: factor 0.4 directly downstream, 1 abeam, interpolated between;
+    # beyond 100 m no shielding
+    table = [0.0, 90.0, 270.0, 360.0], [0.4, 1.0, 1.0, 0.4]
+    shields = [(1, 0, table[0], table[1], 100.0)]
+    model = _model([_cosine_table(), _cosine_table()], direction=0.0, speed=1.0, shields=shields)
+
+    def load(position):
+        kin = _kinematics([(0, 0, 0), (0, 0, 0)])
+        return flow_load(model, 0.0, Kinematics(np.asarray(position, float), kin.rotation, kin.velocity))
+
+    downstream = load([[0, 0, 0], [60.0, 0, 0]])
+    np.testing.assert_allclose(downstream[:, 0], [1000.0, 400.0])          # the upstream body is not shielded
+    oblique = load([[0, 0, 0], [30.0, 30.0, 0]])                           # 45 deg: halfway to abeam
+    np.testing.assert_allclose(oblique[1, 0], 1000.0 * 0.7)
+    far = load([[0, 0, 0], [150.0, 0, 0]])
+    np.testing.assert_allclose(far[1, 0], 1000.0)

@@ -113,3 +113,31 @@ def test_bad_environment_names_the_field(environment, field):
 def test_a_load_without_its_flow_is_refused():
     error = _refusal(_case({}, wind_load={"table": TABLE}))
     assert str(error).startswith("bodies[0].wind_load") and "environment.wind" in str(error)
+
+
+def _two_bodies(shielding):
+    data = _case({"wind": {"speed": 10.0}}, wind_load={"table": TABLE})
+    data["bodies"].append({**_body(wind_load={"table": TABLE}), "name": "lee", "center_of_gravity": [80.0, 0, -2.0],
+                           "shielding": shielding})
+    return data
+
+
+def test_shielding_pairs_are_compiled_for_their_flows_only():
+    model = build_model(_two_bodies([{"by": "box", "flows": ["wind"], "factors": [[0, 0.5], [180, 1.0], [360, 0.5]],
+                                      "max_distance": 150.0}]))
+    wind = model.wind_loads
+    assert wind.shield_body.tolist() == [1] and wind.shield_by.tolist() == [0]
+    np.testing.assert_allclose(wind.shield_range, [150.0])
+    assert model.current_loads.shield_body.size == 0
+
+
+@pytest.mark.parametrize("shielding, field", [
+    ([{"by": "nobody", "factors": [[0, 0.5], [360, 0.5]]}], "bodies[1].shielding[0].by"),
+    ([{"by": "lee", "factors": [[0, 0.5], [360, 0.5]]}], "bodies[1].shielding[0].by"),
+    ([{"by": "box", "factors": [[0, 0.5], [180, 0.5]]}], "bodies[1].shielding[0].factors"),
+    ([{"by": "box", "factors": [[0, 0.5], [360, 0.7]]}], "bodies[1].shielding[0].factors"),
+    ([{"by": "box", "factors": [[0, -0.5], [360, -0.5]]}], "bodies[1].shielding[0].factors"),
+])
+def test_bad_shielding_names_the_field(shielding, field):
+    error = _refusal(_two_bodies(shielding))
+    assert field in str(error), str(error)

@@ -260,6 +260,28 @@ class HullLoad(Strict):
     relative_velocity: bool = True
 
 
+class Shielding(Strict):
+    """Shielding of this body's hull loads by another body upstream (off unless given).
+
+    ``by``: the shielding body; ``flows``: which loads it reduces; ``factors``: rows
+    ``[angle, factor]``, the angle [deg] of the line from the shielding body's CoG to this body's
+    CoG, counter-clockwise from the direction the flow goes (0: this body directly downstream),
+    spanning 360 deg with equal end rows, the factor (>= 0) multiplying this body's load;
+    ``max_distance`` [m]: beyond this horizontal distance between the CoGs the factor is 1."""
+
+    by: str
+    flows: Annotated[list[Literal["current", "wind"]], Field(min_length=1)] = ["current", "wind"]
+    factors: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]], Field(min_length=2)]
+    max_distance: PositiveFloat | None = None
+
+    @field_validator("factors")
+    @classmethod
+    def _non_negative(cls, value):
+        if any(row[1] < 0.0 for row in value):
+            raise ValueError("shielding factors must be >= 0")
+        return value
+
+
 class InitialConditions(Strict):
     """Offsets from the rest position at t = 0: displacement (x, y, z [m], roll, pitch, yaw
     Euler angles [deg]) and velocity (u, v, w [m/s] of the CoG and the angular velocity about
@@ -286,6 +308,7 @@ class Body(Strict):
     fixed: bool = False
     current_load: HullLoad | None = None
     wind_load: HullLoad | None = None
+    shielding: list[Shielding] = []
 
     @field_validator("radii_of_gyration")
     @classmethod

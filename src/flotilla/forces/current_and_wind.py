@@ -18,6 +18,13 @@ moved from the load point ``P_b`` to the CoG (``M_G = M_P + r_P x F``); a yaw-ra
 ``M_z = -c_r |r| r`` (r the yaw rate [rad/s]) adds the damping of the hull's yaw in still flow,
 which the table does not see.
 
+Shielding (off unless the case gives it): body ``b`` in the lee of body ``s`` has its load
+multiplied by ``g(theta)``, a user's factor table against the angle ``theta`` of the horizontal
+line from ``s``'s CoG to ``b``'s, counter-clockwise from the flow's direction (``theta = 0``:
+``b`` directly downstream), interpolated periodically, and 1 beyond a given distance; several
+shielding bodies multiply their factors. The positions are the current ones, so a body moving
+out of the lee leaves its shadow.
+
 ``U(t) = U_mean + ramp(t) u'(t)``: the mean (and the whole current) is steady from t = 0, so
 that a run starting from the static equilibrium (which includes them) starts at rest; the gusts
 ``u'`` (``flow.gusts``) rise with the waves' ramp. ``u'`` is synthesised once on a time grid
@@ -28,11 +35,12 @@ from __future__ import annotations
 
 import math
 from collections import namedtuple
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numba import njit
 
+from ..jit import inner_kernel
 from ..kinematics import Kinematics
 from ..waves.ramp import smooth_ramp
 from .excitation_grid import ExcitationGrid, evaluate_grid, smooth_ramp_scalar
@@ -62,6 +70,11 @@ class FlowLoadModel:
     load_point : (B, 3) [m] load point in body axes relative to the CoG.
     yaw_rate : (B,) [N m s^2] yaw-rate coefficient c_r.
     relative : (B,) bool, the flow relative to the body's velocity.
+    shield_body, shield_by : (n_s,) int, the shielded body and the shielding one of each pair.
+    shield_angles : (n_s, n_g) [rad] the factor tables' angles (one period, padded as ``angles``).
+    shield_counts : (n_s,) rows of each factor table.
+    shield_factors : (n_s, n_g) the factors.
+    shield_range : (n_s,) [m] horizontal distance beyond which a pair's factor is 1 (inf: none).
     """
 
     name: str
@@ -76,6 +89,12 @@ class FlowLoadModel:
     load_point: np.ndarray
     yaw_rate: np.ndarray
     relative: np.ndarray
+    shield_body: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    shield_by: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    shield_angles: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    shield_counts: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    shield_factors: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    shield_range: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @classmethod
     def none(cls, name: str, n_bodies: int) -> "FlowLoadModel":
@@ -106,6 +125,20 @@ class FlowLoadModel:
         return value if times.ndim else float(value[0])
 
 
+def shielding_factor(model: FlowLoadModel, body: int, position: np.ndarray) -> float:
+    """The product of the shielding factors of ``body`` at the CoG positions (B, 3) [m]."""
+    factor = 1.0
+    for k in np.flatnonzero(model.shield_body == body):
+        r = position[body, :2] - position[model.shield_by[k], :2]
+        distance = math.hypot(r[0], r[1])
+        if distance == 0.0 or distance > model.shield_range[k]:
+            continue
+        theta = math.atan2(r[1], r[0]) - model.direction
+        n = model.shield_counts[k]
+        factor *= float(np.interp(theta, model.shield_angles[k, :n], model.shield_factors[k, :n], period=2 * math.pi))
+    return factor
+
+
 def flow_load(model: FlowLoadModel, t: float, kinematics: Kinematics) -> np.ndarray:
     """(B, 6) hull load of the flow [N, N m] about the CoGs, global axes, at time ``t`` [s]."""
     n_bodies = kinematics.position.shape[0]
@@ -122,7 +155,7 @@ def flow_load(model: FlowLoadModel, t: float, kinematics: Kinematics) -> np.ndar
         n = model.counts[b]
         angles = model.angles[b, :n]
         c = np.array([np.interp(beta, angles, model.coefficients[b, :n, k], period=2 * math.pi) for k in range(6)])
-        c *= relative @ relative
+        c *= (relative @ relative) * shielding_factor(model, b, kinematics.position)
         heading = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0],
                             [0.0, 0.0, 1.0]])
         force, moment = heading @ c[:3], heading @ c[3:]
@@ -138,12 +171,14 @@ def flow_load(model: FlowLoadModel, t: float, kinematics: Kinematics) -> np.ndar
 # -- compiled ------------------------------------------------------------------------------------
 FlowLoadArrays = namedtuple("FlowLoadArrays", [
     "active", "direction", "mean_speed", "gusty", "gust_values", "gust_derivatives", "gust_time_step",
-    "ramp_duration", "speed_factor", "angles", "counts", "coefficients", "load_point", "yaw_rate", "relative"])
+    "ramp_duration", "speed_factor", "angles", "counts", "coefficients", "load_point", "yaw_rate", "relative",
+    "shield_body", "shield_by", "shield_angles", "shield_counts", "shield_factors", "shield_range"])
 """A flow's hull loads in the compiled model (:func:`pack`): ``active`` (bool, any load),
 ``direction`` (2,) the flow's unit vector (cos d, sin d), ``mean_speed`` [m/s], ``gusty`` (bool)
 with the gust grid ``gust_values`` / ``gust_derivatives`` (N + 1, 1) [m/s, m/s^2] on
 ``j gust_time_step`` [s] (zeros (2, 1) when steady) and its ``ramp_duration`` [s]; the
-per-body arrays of :class:`FlowLoadModel` (``counts`` int64, ``relative`` bool)."""
+per-body arrays and the shielding pairs of :class:`FlowLoadModel` (``counts``, ``shield_body``,
+``shield_by``, ``shield_counts`` int64, ``relative`` bool)."""
 
 FlowLoadState = namedtuple("FlowLoadState", ["gust"])
 """A flow's run state: ``gust`` (1,) [m/s] work array (the un-ramped gust of the last call)."""
@@ -152,6 +187,7 @@ FlowLoadState = namedtuple("FlowLoadState", ["gust"])
 def pack(model: FlowLoadModel) -> FlowLoadArrays:
     """The :data:`FlowLoadArrays` of ``model``."""
     f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i8 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     if model.gust is not None:
         values, derivatives, step = model.gust.values, model.gust.derivatives, model.gust.time_step
     else:
@@ -163,7 +199,10 @@ def pack(model: FlowLoadModel) -> FlowLoadArrays:
         speed_factor=f8(model.speed_factor), angles=f8(model.angles),
         counts=np.ascontiguousarray(model.counts, dtype=np.int64), coefficients=f8(model.coefficients),
         load_point=f8(model.load_point), yaw_rate=f8(model.yaw_rate),
-        relative=np.ascontiguousarray(model.relative, dtype=np.bool_))
+        relative=np.ascontiguousarray(model.relative, dtype=np.bool_),
+        shield_body=i8(model.shield_body), shield_by=i8(model.shield_by), shield_angles=f8(model.shield_angles),
+        shield_counts=i8(model.shield_counts), shield_factors=f8(model.shield_factors),
+        shield_range=f8(model.shield_range))
 
 
 def new_state(model: FlowLoadModel) -> FlowLoadState:
@@ -185,11 +224,38 @@ def _interval(angles, n, beta):
     return lo
 
 
+@inner_kernel
+def _shielding(flow, body, position):
+    """Compiled :func:`shielding_factor`."""
+    shield_body, shield_by, shield_angles = flow.shield_body, flow.shield_by, flow.shield_angles
+    shield_counts, shield_factors, shield_range, direction = flow.shield_counts, flow.shield_factors, \
+        flow.shield_range, flow.direction
+    factor = 1.0
+    two_pi = 2.0 * np.pi
+    d = math.atan2(direction[1], direction[0])
+    for k in range(shield_body.shape[0]):
+        if shield_body[k] != body:
+            continue
+        s = shield_by[k]
+        rx, ry = position[body, 0] - position[s, 0], position[body, 1] - position[s, 1]
+        distance = math.sqrt(rx * rx + ry * ry)
+        if distance == 0.0 or distance > shield_range[k]:
+            continue
+        start = shield_angles[k, 0]
+        theta = math.atan2(ry, rx) - d - start
+        theta = start + (theta - two_pi * math.floor(theta / two_pi))
+        n = shield_counts[k]
+        i = _interval(shield_angles[k], n, theta)
+        w = (theta - shield_angles[k, i]) / (shield_angles[k, i + 1] - shield_angles[k, i])
+        factor *= shield_factors[k, i] + w * (shield_factors[k, i + 1] - shield_factors[k, i])
+    return factor
+
+
 @njit(cache=True)
 def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
     """Compiled :func:`flow_load` (the force kinds' signature, ``dynamics.registry``): adds the
     flow's hull loads at t [s] to ``out`` (B, 6) [N, N m]; rotation (B, 3, 3), velocity (B, 6)
-    [m/s, rad/s]; position is not used."""
+    [m/s, rad/s]; position (B, 3) [m] for the shielding."""
     active, direction, mean_speed, gusty = flow.active, flow.direction, flow.mean_speed, flow.gusty
     gust_values, gust_derivatives, gust_time_step = flow.gust_values, flow.gust_derivatives, flow.gust_time_step
     ramp_duration, speed_factor, angles, counts = flow.ramp_duration, flow.speed_factor, flow.angles, flow.counts
@@ -214,6 +280,7 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
         speed2 = ux * ux + uy * uy
         if speed2 == 0.0 and yaw_rate[b] == 0.0:
             continue
+        speed2 *= _shielding(flow, b, position)
         S = rotation[b]
         psi = math.atan2(S[1, 0], S[0, 0])
         start = angles[b, 0]

@@ -108,12 +108,7 @@ def hull_table(loaded: LoadedCase, load: HullLoad, field: str, density: float) -
                             f"they span {angles[0]:g} to {angles[-1]:g} deg (a 0-180 deg table needs "
                             "'symmetric: true')", show_value=False)
     else:
-        scale = max(float(np.max(np.abs(table[:, 1:]))), 1e-300)
-        mismatch = np.max(np.abs(table[-1, 1:] - table[0, 1:]))
-        if mismatch > PERIOD_MATCH * scale:
-            raise CaseFileError(table_field, f"the rows at {angles[0]:g} and {angles[-1]:g} deg are the same "
-                                "direction and must hold the same coefficients", [table[0].tolist(),
-                                                                                   table[-1].tolist()])
+        table = _periodic_rows(table, table_field, "coefficients")
     coefficients = table[:, 1:].copy()
     if load.dimensionless is not None:
         s = load.dimensionless
@@ -123,6 +118,50 @@ def hull_table(loaded: LoadedCase, load: HullLoad, field: str, density: float) -
         coefficients[:, :3] *= 0.5 * rho * areas
         coefficients[:, 3:] *= 0.5 * rho * moment_area * s.length
     return np.radians(table[:, 0]), coefficients
+
+
+def _periodic_rows(rows, field: str, what: str) -> np.ndarray:
+    """Rows [angle [deg], value...] checked to increase strictly over exactly 360 deg with equal
+    end rows."""
+    table = np.array(rows, dtype=float)
+    angles = table[:, 0]
+    if np.any(np.diff(angles) <= 0.0):
+        raise CaseFileError(field, "angles must increase strictly from row to row [deg]", angles.tolist())
+    if abs(angles[-1] - angles[0] - 360.0) > 1e-9:
+        raise CaseFileError(field, f"the angles must cover one full turn (a span of 360 deg); they span "
+                            f"{angles[0]:g} to {angles[-1]:g} deg", show_value=False)
+    if np.any(np.abs(table[-1, 1:] - table[0, 1:]) > PERIOD_MATCH * max(float(np.max(np.abs(table[:, 1:]))), 1e-300)):
+        raise CaseFileError(field, f"the rows at {angles[0]:g} and {angles[-1]:g} deg are the same direction and "
+                            f"must hold the same {what}", [table[0].tolist(), table[-1].tolist()])
+    return table
+
+
+def _shields(case, name: str) -> dict:
+    """The shielding pairs of the flow ``name``: FlowLoadModel's ``shield_*`` arrays."""
+    names = [b.name for b in case.bodies]
+    pairs = []
+    for b, body in enumerate(case.bodies):
+        for k, shield in enumerate(body.shielding):
+            field = f"bodies[{b}].shielding[{k}]"
+            if shield.by not in names:
+                raise CaseFileError(f"{field}.by", f"unknown body {shield.by!r}; bodies are {names}", show_value=False)
+            if shield.by == body.name:
+                raise CaseFileError(f"{field}.by", "a body cannot shield itself", shield.by)
+            table = _periodic_rows(shield.factors, f"{field}.factors", "factor")
+            if name in shield.flows:
+                pairs.append((b, names.index(shield.by), table,
+                              shield.max_distance if shield.max_distance is not None else math.inf))
+    n_max = max([len(p[2]) for p in pairs], default=2)
+    angles = np.zeros((len(pairs), n_max))
+    factors = np.zeros((len(pairs), n_max))
+    for k, (_, _, table, _) in enumerate(pairs):
+        n = len(table)
+        angles[k, :n], factors[k, :n] = np.radians(table[:, 0]), table[:, 1]
+        angles[k, n:] = angles[k, n - 1]
+    return dict(shield_body=np.array([p[0] for p in pairs], dtype=np.int64),
+                shield_by=np.array([p[1] for p in pairs], dtype=np.int64), shield_angles=angles,
+                shield_counts=np.array([len(p[2]) for p in pairs], dtype=np.int64), shield_factors=factors,
+                shield_range=np.array([p[3] for p in pairs], dtype=float))
 
 
 def _flow_model(loaded: LoadedCase, name: str, flow, loads: list[HullLoad | None], factor_of, density: float,
@@ -153,7 +192,8 @@ def _flow_model(loaded: LoadedCase, name: str, flow, loads: list[HullLoad | None
         ramp_duration=float(ramp_duration), speed_factor=factor, angles=angles, counts=counts,
         coefficients=coefficients, load_point=load_point,
         yaw_rate=np.array([load.yaw_rate_coefficient if load is not None else 0.0 for load in loads]),
-        relative=np.array([load.relative_velocity if load is not None else True for load in loads], dtype=bool))
+        relative=np.array([load.relative_velocity if load is not None else True for load in loads], dtype=bool),
+        **_shields(loaded.case, name))
 
 
 def wind_profile(wind: Wind) -> WindProfile:
@@ -185,6 +225,7 @@ def compile_flows(loaded: LoadedCase, rest_position: np.ndarray) -> tuple[FlowLo
     case = loaded.case
     env = case.environment
     current, wind = env.current, env.wind
+    _shields(case, "")                     # every shielding entry checked, whatever the flows
 
     def current_factor(k, load):
         z = load.reference_z if load is not None and load.reference_z is not None else 0.0
