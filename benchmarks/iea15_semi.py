@@ -10,8 +10,12 @@ Second-order loads (issue 11): ``--second-order full_qtf`` adds the drift from t
 difference QTF and the sum-frequency force (``.12d``, ``.12s``), ``newman`` / ``mean`` the drift
 alone; ``compare`` runs first order only and the full QTF side by side.
 
+Current and wind (issue 12): ``--flows current_wind`` adds a 1 m/s current at 30 deg with a
+depth profile, a 20 m/s NPD-gusty wind at -20 deg, and hull-load tables on the semi (cosine-shaped
+coefficients of the order of a semi's, with a yaw-rate term); ``compare`` runs both side by side.
+
 Usage: python benchmarks/iea15_semi.py [--duration 10800] [--radiation convolution|state_space|both]
-       [--second-order none|mean|newman|full_qtf|compare]
+       [--second-order none|mean|newman|full_qtf|compare] [--flows none|current_wind|compare]
 """
 
 from __future__ import annotations
@@ -52,22 +56,49 @@ def case(duration: float, radiation: str, second_order: str = "none") -> dict:
     }
 
 
+def _table(c_x: float, c_y: float, c_mz: float) -> list[list[float]]:
+    rows = []
+    for angle in range(0, 361, 15):
+        b = math.radians(angle)
+        rows.append([float(angle), c_x * math.cos(b), c_y * math.sin(b), 0.0, 0.0, 0.0, c_mz * math.sin(2 * b)])
+    return rows
+
+
+def with_flows(data: dict) -> dict:
+    """The case with a current, a gusty wind and hull-load tables on the semi."""
+    data = {**data, "environment": {**data["environment"],
+                                    "current": {"speed": 1.0, "direction": 30.0,
+                                                "profile": [[0.0, 1.0], [-50.0, 0.7], [-200.0, 0.3]]},
+                                    "wind": {"speed": 20.0, "direction": -20.0, "spectrum": "npd", "seed": 2}}}
+    body = dict(data["bodies"][0])
+    body["current_load"] = {"table": _table(1.2e6, 1.2e6, 1.0e6), "reference_z": -10.0,
+                            "yaw_rate_coefficient": 1.0e11}
+    body["wind_load"] = {"table": _table(2.0e3, 2.0e3, 5.0e3), "reference_z": 20.0}
+    data["bodies"] = [body]
+    return data
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10800.0)
     parser.add_argument("--radiation", default="both", choices=["convolution", "state_space", "both"])
     parser.add_argument("--second-order", default="none", choices=["none", "mean", "newman", "full_qtf", "compare"])
+    parser.add_argument("--flows", default="none", choices=["none", "current_wind", "compare"])
     args = parser.parse_args()
     if not Path(str(WAMIT) + ".1").exists():
         raise SystemExit(f"WAMIT data not found at {WAMIT}.*")
     methods = ["convolution", "state_space"] if args.radiation == "both" else [args.radiation]
     print(HEADER)
     orders = ["none", "full_qtf"] if args.second_order == "compare" else [args.second_order]
+    flows = ["none", "current_wind"] if args.flows == "compare" else [args.flows]
     for method in methods:
         for order in orders:
-            label = "" if order == "none" else f", second order {order}"
-            print(measure(f"IEA 15 MW semi, JONSWAP Hs 4 m, {method}{label}", case(args.duration, method, order)).row(),
-                  flush=True)
+            for flow in flows:
+                label = ("" if order == "none" else f", second order {order}") + (
+                    "" if flow == "none" else ", current and wind")
+                data = case(args.duration, method, order)
+                print(measure(f"IEA 15 MW semi, JONSWAP Hs 4 m, {method}{label}",
+                              with_flows(data) if flow == "current_wind" else data).row(), flush=True)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,10 @@ arrays (the benchmark cases), in microseconds per call, beside the whole ``rhs_k
 stepping loop's cost per right-hand-side evaluation in a short run.
 
 Usage: python benchmarks/profile_rhs.py [--case cuboid|iea15|triple] [--radiation state_space|convolution]
-       [--calls 100000] [--duration 300]
+       [--calls 100000] [--duration 300] [--flows]
+
+``--flows`` adds the current, the gusty wind and the hull-load tables of ``iea15_semi.with_flows``
+(any case: the first body gets the tables).
 
 The state is the case's start perturbed by small random motions, the convolution history random
 velocities of 0.3 m/s (rad/s) filling the whole kernel length, t = 1000 s. Times are CPU time of
@@ -30,6 +33,7 @@ from flotilla.dynamics import stepping  # noqa: E402
 from flotilla.dynamics.registry import HYDROSTATIC  # noqa: E402
 from flotilla.kinematics import StateLayout  # noqa: E402
 from flotilla.examples import EXAMPLES_DIRECTORY  # noqa: E402
+from flotilla.forces.current_and_wind import accumulate_flow_load  # noqa: E402
 from flotilla.forces.damping import accumulate_damping  # noqa: E402
 from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402
 from flotilla.forces.hydrostatic import accumulate_hydrostatic  # noqa: E402
@@ -40,7 +44,7 @@ from flotilla.radiation.convolution import (append_history_kernel, convolution_s
 from flotilla.simulate import simulate  # noqa: E402
 
 
-def build(name: str, radiation: str, duration: float):
+def build(name: str, radiation: str, duration: float, flows: bool = False):
     if name == "cuboid":
         import cuboid_jonswap
         data = cuboid_jonswap.case(duration, "rkv65", radiation)
@@ -53,6 +57,10 @@ def build(name: str, radiation: str, duration: float):
     else:
         import triple_hinged
         data = triple_hinged.case(duration, radiation)
+    if flows:
+        import iea15_semi
+        with_flows = iea15_semi.with_flows({**data, "bodies": data["bodies"][:1]})
+        data = {**with_flows, "bodies": with_flows["bodies"] + data["bodies"][1:]}
     case = validate_case_data(data, name)
     return compile_case(LoadedCase(case, Path(EXAMPLES_DIRECTORY), yaml.safe_dump(data), name), progress=False)
 
@@ -98,6 +106,13 @@ def _loop_springs(calls, m, s, position, rotation, velocity, out):
 def _loop_damping(calls, m, s, position, rotation, velocity, out):
     for i in range(calls):
         accumulate_damping(m.forces.damping, s.forces.damping, 0.0, position, rotation, velocity, out)
+
+
+@njit
+def _loop_flows(calls, m, s, position, rotation, velocity, out):
+    for i in range(calls):
+        accumulate_flow_load(m.forces.current, s.forces.current, 1000.0 + 1e-4 * i, position, rotation, velocity, out)
+        accumulate_flow_load(m.forces.wind, s.forces.wind, 1000.0 + 1e-4 * i, position, rotation, velocity, out)
 
 
 @njit
@@ -165,8 +180,9 @@ def main() -> None:
     parser.add_argument("--radiation", default="state_space", choices=["state_space", "convolution"])
     parser.add_argument("--calls", type=int, default=100_000)
     parser.add_argument("--duration", type=float, default=300.0)
+    parser.add_argument("--flows", action="store_true")
     args = parser.parse_args()
-    model = build(args.case, args.radiation, max(args.duration, 1100.0))
+    model = build(args.case, args.radiation, max(args.duration, 1100.0), args.flows)
     m = C.pack_model(model)
     b = model.n_bodies
     n = model.n_dofs
@@ -207,6 +223,8 @@ def main() -> None:
           forces[:, :, HYDROSTATIC].copy())
     timed("    accumulate_springs", calls, _loop_springs, m, state, position, rotation, velocity, np.zeros((b, 6)))
     timed("    accumulate_damping", calls, _loop_damping, m, state, position, rotation, velocity, np.zeros((b, 6)))
+    timed("    accumulate_flow_load (current and wind)", calls, _loop_flows, m, state, position, rotation, velocity,
+          np.zeros((b, 6)))
     if m.radiation.has_convolution:
         timed("    memory_integral_cached (per stage)", calls, _loop_convolution, m, state.memory, cache,
               velocity, mu)
@@ -224,7 +242,7 @@ def main() -> None:
               convolution_state(conv, grown, count.copy()), y, dy)
     if rows:
         timed("project_model (per accepted step)", max(1, calls // 10), _loop_project, m, y.copy(), np.zeros(2))
-    short = build(args.case, args.radiation, args.duration)
+    short = build(args.case, args.radiation, args.duration, args.flows)
     simulate(short)                             # warm
     wall = 0.0
     advance = stepping.advance

@@ -210,7 +210,7 @@ def new_state(model: FlowLoadModel) -> FlowLoadState:
     return FlowLoadState(gust=np.zeros(1))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _interval(angles, n, beta):
     """Index i of the table interval [angles[i], angles[i + 1]) holding beta (already brought
     into [angles[0], angles[0] + 2 pi)), by bisection over the first n angles."""
@@ -260,7 +260,7 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
     gust_values, gust_derivatives, gust_time_step = flow.gust_values, flow.gust_derivatives, flow.gust_time_step
     ramp_duration, speed_factor, angles, counts = flow.ramp_duration, flow.speed_factor, flow.angles, flow.counts
     coefficients, load_point, yaw_rate, relative = flow.coefficients, flow.load_point, flow.yaw_rate, flow.relative
-    gust = state.gust
+    shield_body, gust = flow.shield_body, state.gust
     if not active:
         return
     speed = mean_speed
@@ -268,6 +268,7 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
         evaluate_grid(gust_values, gust_derivatives, gust_time_step, t, gust)
         speed += smooth_ramp_scalar(t, ramp_duration) * gust[0]
     two_pi = 2.0 * np.pi
+    has_shields = shield_body.shape[0] > 0
     for b in range(out.shape[0]):
         n = counts[b]
         if n == 0:
@@ -280,15 +281,17 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
         speed2 = ux * ux + uy * uy
         if speed2 == 0.0 and yaw_rate[b] == 0.0:
             continue
-        speed2 *= _shielding(flow, b, position)
+        if has_shields:
+            speed2 *= _shielding(flow, b, position)
         S = rotation[b]
-        psi = math.atan2(S[1, 0], S[0, 0])
+        # heading axes: the body's x axis projected on the horizontal plane (cos psi, sin psi)
+        h = math.sqrt(S[0, 0] * S[0, 0] + S[1, 0] * S[1, 0])
+        cp, sp = (S[0, 0] / h, S[1, 0] / h) if h > 0.0 else (1.0, 0.0)
         start = angles[b, 0]
-        beta = math.atan2(uy, ux) - psi - start
+        beta = math.atan2(cp * uy - sp * ux, cp * ux + sp * uy) - start
         beta = start + (beta - two_pi * math.floor(beta / two_pi))
         i = _interval(angles[b], n, beta)
         w = (beta - angles[b, i]) / (angles[b, i + 1] - angles[b, i])
-        cp, sp = math.cos(psi), math.sin(psi)
         c0 = (coefficients[b, i, 0] + w * (coefficients[b, i + 1, 0] - coefficients[b, i, 0])) * speed2
         c1 = (coefficients[b, i, 1] + w * (coefficients[b, i + 1, 1] - coefficients[b, i, 1])) * speed2
         c2 = (coefficients[b, i, 2] + w * (coefficients[b, i + 1, 2] - coefficients[b, i, 2])) * speed2

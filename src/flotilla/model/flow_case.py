@@ -17,6 +17,7 @@ import numpy as np
 
 from ..case.load import CaseFileError, LoadedCase
 from ..case.schema import Current, HullLoad, Wind
+from ..flow.current_profile import profile_factor
 from ..flow.gusts import gust_components
 from ..flow.wind_profile import WindProfile, mean_wind_speed
 from ..flow.wind_spectra import GustParameters
@@ -28,14 +29,9 @@ PERIOD_MATCH = 1e-9
 
 
 def current_speed_factor(current: Current | None, z) -> np.ndarray:
-    """The current's speed at heights ``z`` [m] over its surface speed: the ``profile``
-    interpolated linearly, held beyond its ends (1 without a profile)."""
-    z = np.asarray(z, dtype=float)
-    if current is None or not current.profile:
-        return np.ones(z.shape)
-    rows = np.array(current.profile, dtype=float)
-    order = np.argsort(rows[:, 0])
-    return np.interp(z, rows[order, 0], rows[order, 1])
+    """The current's speed at heights ``z`` [m] over its surface speed (``flow.current_profile``;
+    1 without a current or a profile)."""
+    return profile_factor(current.profile if current is not None else None, z)
 
 
 def current_velocities(case, rest_position: np.ndarray) -> np.ndarray:
