@@ -137,3 +137,32 @@ def test_step_history_cache_matches_direct_convolution(model):
         memory_integral_kernel(conv, memory, t0 + s * h, velocity, direct)
         memory_integral_cached(conv, memory, t0, h, cache, t0 + s * h, velocity, cached)
         np.testing.assert_allclose(cached, direct, rtol=0, atol=5e-3 * np.abs(direct).max())
+
+
+def test_one_compiled_signature_serves_waves_still_water_wind_and_second_order():
+    # numba compiles the whole stepping loop once per record type: a writable array where
+    # another case has a read-only one (a synthesised grid) would be a second compile of minutes
+    import dataclasses
+    import numba
+    from flotilla.forces.excitation import ExcitationModel
+    from flotilla.forces.second_order import SecondOrderLoads
+    from support.cases import cuboid_case
+    simulation = {"duration": 20.0, "radiation": "convolution"}
+    waves = build_model(cuboid_case(simulation=simulation))
+    still = build_model(cuboid_case(simulation=simulation, waves={"type": "none"}))
+    environment = {**cuboid_case()["environment"], "current": {"speed": 1.0},
+                   "wind": {"speed": 15.0, "spectrum": "kaimal", "turbulence_intensity": 0.1}}
+    body = {**cuboid_case()["bodies"][0], "current_load": {"table": [[0, 1, 0, 0, 0, 0, 0], [360, 1, 0, 0, 0, 0, 0]]},
+            "wind_load": {"table": [[0, 1, 0, 0, 0, 0, 0], [360, 1, 0, 0, 0, 0, 0]]}}
+    flows = build_model(cuboid_case(simulation=simulation, environment=environment, bodies=[body]))
+    harmonics = ExcitationModel(np.array([0.0, 0.05]), np.ones((2, 6), complex), 0.0)
+    second = dataclasses.replace(waves, second_order=SecondOrderLoads(harmonics, harmonics, {}))
+
+    def signature(model):
+        compiled = pack_model(model)
+        run = new_run_state(model, compiled, initial_state(model)[0], max_step=0.2)
+        return numba.typeof(compiled), numba.typeof(run)
+
+    reference = signature(waves)
+    for name, model in {"still water": still, "current and gusts": flows, "second order": second}.items():
+        assert signature(model) == reference, name

@@ -43,7 +43,7 @@ from numba import njit
 from ..jit import inner_kernel
 from ..kinematics import Kinematics
 from ..waves.ramp import smooth_ramp
-from .excitation_grid import ExcitationGrid, evaluate_grid, smooth_ramp_scalar
+from .excitation_grid import ExcitationGrid, evaluate_grid, frozen, smooth_ramp_scalar
 
 FLOW_NAMES: tuple[str, ...] = ("current", "wind")
 """The flows with hull loads; each is a force source of the same name (``dynamics.registry``)."""
@@ -107,8 +107,14 @@ class FlowLoadModel:
 
     @property
     def active(self) -> bool:
-        """True if some body has a load in a flow that moves (or may, with gusts)."""
-        return bool(np.any(self.counts > 0)) and (self.mean_speed > 0.0 or self.gust is not None)
+        """True if some body has a load: in still water (air) too, a body that moves feels its
+        table against its own velocity."""
+        return bool(np.any(self.counts > 0))
+
+    @property
+    def moving(self) -> bool:
+        """True if the flow moves (a mean speed or gusts)."""
+        return self.mean_speed > 0.0 or self.gust is not None
 
     def steady(self) -> "FlowLoadModel":
         """The same flow without its gusts (the static equilibrium's mean flow)."""
@@ -194,8 +200,8 @@ def pack(model: FlowLoadModel) -> FlowLoadArrays:
         values, derivatives, step = np.zeros((2, 1)), np.zeros((2, 1)), 1.0
     return FlowLoadArrays(
         active=model.active, direction=f8([math.cos(model.direction), math.sin(model.direction)]),
-        mean_speed=float(model.mean_speed), gusty=model.gust is not None, gust_values=f8(values),
-        gust_derivatives=f8(derivatives), gust_time_step=float(step), ramp_duration=float(model.ramp_duration),
+        mean_speed=float(model.mean_speed), gusty=model.gust is not None, gust_values=frozen(values),
+        gust_derivatives=frozen(derivatives), gust_time_step=float(step), ramp_duration=float(model.ramp_duration),
         speed_factor=f8(model.speed_factor), angles=f8(model.angles),
         counts=np.ascontiguousarray(model.counts, dtype=np.int64), coefficients=f8(model.coefficients),
         load_point=f8(model.load_point), yaw_rate=f8(model.yaw_rate),

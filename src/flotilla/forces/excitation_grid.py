@@ -209,9 +209,21 @@ def pack(model, t_end: float) -> ExcitationArrays:
         values, derivatives, time_step = grid.values, grid.derivatives, grid.time_step
     else:
         values, derivatives, time_step = np.zeros((2, n)), np.zeros((2, n)), 1.0
-    f8 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    return ExcitationArrays(values=f8(values), derivatives=f8(derivatives), time_step=float(time_step),
+    return ExcitationArrays(values=frozen(values), derivatives=frozen(derivatives), time_step=float(time_step),
                             ramp_duration=float(model.ramp_duration), active=active)
+
+
+def frozen(a) -> np.ndarray:
+    """``a`` as a read-only C-contiguous float64 array (no copy if it is one already).
+
+    A grid from :func:`synthesise` is read-only, and numba types a read-only array apart from a
+    writable one: every grid in the compiled model is read-only, the zeros of an inactive one
+    too, so that one compiled signature serves every case."""
+    out = np.ascontiguousarray(a, dtype=np.float64)
+    if out.flags.writeable:
+        out = out.copy() if out is a else out
+        out.flags.writeable = False
+    return out
 
 
 def new_state(model) -> ExcitationState:

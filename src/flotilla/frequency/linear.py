@@ -114,7 +114,8 @@ def damping_matrix(model: Model) -> np.ndarray:
     for b in range(model.n_bodies):
         B[6 * b:6 * b + 6, 6 * b:6 * b + 6] = (model.damping.linear[b]
                                                + 2.0 * model.damping.quadratic[b] * np.abs(current[b])[None, :])
-    flows = [flow for flow in (model.current_loads, model.wind_loads.steady()) if flow.active]
+    # a flow at rest gives no linear damping (its drag is quadratic in the velocity)
+    flows = [flow for flow in (model.current_loads, model.wind_loads.steady()) if flow.active and flow.moving]
     if flows:
         def load(v):
             kinematics = _kinematics_at(model, np.zeros(n), v)
