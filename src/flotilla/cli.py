@@ -42,8 +42,20 @@ class _ProgressBar:
                             bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} s "
                                        "[{elapsed}<{remaining}{postfix}]", file=sys.stderr)
 
+    COMPILING = "loading the compiled kernels (a first run on this machine compiles them: a few minutes, once)"
+
     def __call__(self, p) -> None:
-        if self.bar is None or p.time - self.last < p.duration / 500:
+        if self.bar is None:
+            return
+        if p.stage == "compiling":
+            self.bar.set_description_str(self.COMPILING)
+            self.compiling = True
+            return
+        if getattr(self, "compiling", False):
+            self.bar.set_description_str("simulating", refresh=False)
+            self.compiling = False
+            self.bar.reset(total=p.duration)        # the elapsed time and the estimate start with the loop
+        if p.time - self.last < p.duration / 500:
             return
         self.bar.update(p.time - self.last)
         self.last = p.time

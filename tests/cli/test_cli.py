@@ -275,3 +275,16 @@ def test_installed_command_runs_rao_on_an_example(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "Traceback" not in done.stderr
     assert _rao_amplitude(output).sizes["omega"] == 3
+
+
+def test_progress_bar_says_when_it_loads_or_compiles_the_kernels():
+    from flotilla.cli import _ProgressBar
+    from flotilla.engines.common import Progress
+    bar = _ProgressBar(100.0, enabled=True)
+    try:
+        bar(Progress(0.0, 100.0, 0.0, stage="compiling"))
+        assert bar.bar.desc.startswith("loading the compiled kernels")
+        bar(Progress(50.0, 100.0, 0.01))
+        assert bar.bar.desc == "simulating" and bar.bar.n == 50.0
+    finally:
+        bar.close()

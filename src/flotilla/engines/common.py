@@ -25,11 +25,14 @@ from ..waves.wave_field import elevation
 
 @dataclass
 class Progress:
-    """Callback data: simulated time [s], duration [s], wall time of the stepping loop [s]."""
+    """Callback data: simulated time [s], duration [s], wall time of the stepping loop [s], and
+    the stage: ``"simulating"``, or ``"compiling"`` while the compiled engine loads its kernels
+    from numba's cache or, on a first run on the machine, compiles them (minutes, once)."""
 
     time: float
     duration: float
     wall_time: float
+    stage: str = "simulating"
 
 
 def start_model(model):

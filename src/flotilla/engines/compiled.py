@@ -41,7 +41,10 @@ def run(model, *, progress: Callable[[Progress], None] | None = None) -> xr.Data
     s = new_run_state(model, compiled, y, max_step=options.max_step if options.fixed_step is None else options.fixed_step,
                       step=stepping.new_step_work(tableau.n_stages, layout.size))
     # the first calls compile (or load) the kernels, outside the timed loop; one process at a time
-    with compiling(stepping.advance, rhs_kernel, breakdown_kernel, restart_far_field):
+    entries = (stepping.advance, rhs_kernel, breakdown_kernel, restart_far_field)
+    if progress is not None and not all(entry.signatures for entry in entries):
+        progress(Progress(0.0, settings.duration, 0.0, stage="compiling"))
+    with compiling(*entries):
         outputs, method, control = _start(model, compiled, s, layout, tableau, options)
     line_error = s.forces.catenary.error
     duration = settings.duration
