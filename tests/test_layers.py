@@ -1,5 +1,5 @@
 """The layers of flotilla: no import cycle between its subpackages and top-level modules
-(function-level imports included), and the compiled functions' short signatures.
+(function-level imports included), the compiled functions' short signatures and short modules.
 
 Each module of ``src/flotilla`` is parsed with ``ast`` (nothing is imported); an import of
 ``flotilla.a...`` from a module of ``flotilla.b...`` is an edge b -> a between the *units*
@@ -146,3 +146,13 @@ def test_compiled_functions_take_at_most_twelve_parameters():
                 if count > MAX_PARAMETERS:
                     long.append(f"{path.relative_to(ROOT.parent)}:{node.lineno} {node.name} ({count})")
     assert not long, "compiled functions with more than 12 parameters:\n" + "\n".join(long)
+
+
+MAX_LINES = 800
+"""The most lines a module may have: modules are cut along their seams (docs/architecture.md)."""
+
+
+def test_no_module_is_longer_than_800_lines():
+    long = [f"{path.relative_to(ROOT.parent)} ({n} lines)" for path in sorted(ROOT.rglob("*.py"))
+            if (n := len(path.read_text().splitlines())) > MAX_LINES]
+    assert not long, f"modules over {MAX_LINES} lines (split them along their seams):\n" + "\n".join(long)
