@@ -77,10 +77,9 @@ class KernelTransform:
         w (A_inf - A(w))    = int_0^Tc K(t) sin(w t) dt      (:meth:`sine_transform`)
         K_hat(w)            = int_0^Tc K(t) exp(i w t) dt    (:meth:`fourier_matrix`)
 
-    The discretisation of these transforms of the state-space fit (which applies one grid to
-    many entries); :func:`damping_from_kernel` and :func:`added_mass_from_kernel` compute the
-    same sums in another order (see ``_transform``). ``kernel``: (n_t,) or (n_t, k) samples on
-    ``t``.
+    The one discretisation of these transforms: :func:`damping_from_kernel`,
+    :func:`added_mass_from_kernel` and the state-space fit (which applies one grid to many
+    entries) use it. ``kernel``: (n_t,) or (n_t, k) samples on ``t``.
     """
 
     def __init__(self, t: np.ndarray, omega: np.ndarray):
@@ -237,24 +236,12 @@ def damping_from_kernel(t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) ->
 
 
 def _transform(function, t: np.ndarray, kernel: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """``int_0^Tc K(t) function(w t) dt`` (n_w, n, n) for ``function`` cos or sin, trapezoid on
-    the kernel grid, over the non-zero entries only.
-
-    The same transform as :class:`KernelTransform`, but rounded differently (the weights from
-    the differences of the nodes, applied to the basis): kept so because the fitted ``A_inf``
-    goes through it, and the barge_quay example's results (fender contacts) move far beyond
-    the regression tolerance with any change of its rounding (as they do with the number of
-    BLAS threads). Merging the two is one change of this function once that example's
-    reference results may be renewed."""
+    """``int_0^Tc K(t) function(w t) dt`` (n_w, n, n) for ``function`` cos or sin
+    (:class:`KernelTransform`), over the non-zero entries only."""
     flat, columns = _nonzero_columns(kernel)
-    t = np.asarray(t, dtype=float)
-    weights = np.zeros_like(t)
-    if len(t) > 1:                   # the trapezoid rule from the differences of the nodes
-        dt = np.diff(t)
-        weights[:-1] += dt / 2
-        weights[1:] += dt / 2
-    weighted = function(np.outer(omega, t)) * weights[None]
-    return _scatter(weighted @ flat[:, columns], columns, kernel.shape[1:])
+    transform = KernelTransform(t, omega)
+    apply = transform.cosine_transform if function is np.cos else transform.sine_transform
+    return _scatter(apply(flat[:, columns]), columns, kernel.shape[1:])
 
 
 def infinite_frequency_added_mass(omega: np.ndarray, added_mass: np.ndarray, t: np.ndarray,
