@@ -141,3 +141,8 @@ def test_shielding_pairs_are_compiled_for_their_flows_only():
 def test_bad_shielding_names_the_field(shielding, field):
     error = _refusal(_two_bodies(shielding))
     assert field in str(error), str(error)
+
+
+def test_a_gust_parameter_the_spectrum_needs_is_named():
+    error = _refusal(_case({"wind": {"speed": 20.0, "spectrum": "kaimal"}}, wind_load={"table": TABLE}))
+    assert str(error).startswith("environment.wind.turbulence_intensity") and "kaimal" in str(error)

@@ -209,7 +209,12 @@ def _gust_grid(wind: Wind, duration: float):
                                            profile=wind_profile(wind), parameters=parameters,
                                            frequency_max=wind.frequency_max)
     except ValueError as error:
-        raise CaseFileError("environment.wind", str(error), show_value=False) from None
+        # the flow package's messages start with the parameter's name: name the case's key
+        message = str(error)
+        name = message.split()[0] if message else ""
+        key = {"height": "reference_height"}.get(name, name)
+        field = f"environment.wind.{key}" if key in Wind.model_fields else "environment.wind"
+        raise CaseFileError(field, message, show_value=False) from None
     if omega.size == 0:
         return None
     return synthesise(omega, amplitude[:, None], duration + 1.0)
