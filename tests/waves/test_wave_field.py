@@ -217,3 +217,18 @@ def test_spectrum_function_and_single_bound():
     assert capped.omega.max() < 2.0
     assert capped.omega.min() == pytest.approx(by_name.omega.min(), abs=2 * np.pi / 900.0)
     assert capped.energy_fraction < 0.999
+
+
+def test_the_results_wave_record_is_the_direct_sum_of_the_components():
+    # the output record is synthesised on the output grid (engines.common.wave_record); against
+    # the direct sum over components x outputs: the synthesis is exact to about 1e-9 of the
+    # record (Taylor series truncated at 1e-9, rounding of the FFTs), tolerance 1e-8
+    from types import SimpleNamespace
+    from flotilla.engines.common import output_grid, wave_record
+    from flotilla.waves.wave_field import elevation, irregular_wave
+    waves = irregular_wave("jonswap", 2.5, 10.0, 3.14159, 2, 10800.0, float("inf"), 9.81)
+    settings = SimpleNamespace(duration=10800.0, output_interval=0.5)
+    record = wave_record(waves, settings)
+    direct = elevation(waves, output_grid(settings))
+    assert record.shape == direct.shape and waves.n_components > 1000
+    np.testing.assert_allclose(record, direct, rtol=0, atol=1e-8 * np.abs(direct).max())

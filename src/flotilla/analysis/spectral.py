@@ -8,7 +8,6 @@ for a density ``S_f`` per Hz.
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 from .harmonics import uniform_time_step
 
@@ -57,6 +56,7 @@ def response_spectrum(t: np.ndarray, x: np.ndarray, segment_duration: float | No
         raise ValueError(f"overlap must be in [0, 1), got {overlap!r}")
     dt = uniform_time_step(t)
     nperseg = _segment_length(t.size, dt, segment_duration)
+    from scipy import signal      # here, not at the top: a slow import that a run's summary does not need
     f, density = signal.welch(x, fs=1.0 / dt, window=window, nperseg=nperseg,
                               noverlap=int(overlap * nperseg), detrend="constant",
                               return_onesided=True, scaling="density", axis=0)

@@ -14,13 +14,13 @@ from ..conventions import euler_from_quaternion
 from ..dynamics.contacts import contact_outputs, events_table
 from ..dynamics.registry import FORCE_SOURCES
 from ..errors import ModelError
+from ..forces.excitation_grid import synthesise
 from ..integrate import IntegrationOptions
 from ..kinematics import StateLayout
 from ..radiation.convolution import MAX_STEP_SAMPLES
 from ..results.dataset import build_dataset
 from ..statics.start import apply_start
 from ..waves.ramp import smooth_ramp
-from ..waves.wave_field import elevation
 
 
 @dataclass
@@ -82,7 +82,7 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
     motion = np.concatenate([y_out[:, layout.position].reshape(n_out, n_bodies, 3),
                              euler_from_quaternion(q)], axis=2)
     velocity = y_out[:, layout.velocity].reshape(n_out, n_bodies, 6)
-    eta = elevation(model.waves, output_times) * smooth_ramp(output_times, settings.ramp_duration)
+    eta = wave_record(model.waves, settings) * smooth_ramp(output_times, settings.ramp_duration)
     joints = model.joints
     if joint_forces is None:
         joint_forces = np.zeros((n_out, joints.count, 6))
@@ -128,6 +128,19 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
                          fender_names=model.fenders.names, fender_force=contacts["fender_force"],
                          fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log),
                          wind_speed=model.wind_loads.speed(output_times))
+
+
+def wave_record(waves, settings) -> np.ndarray:
+    """The incident elevation [m] at the global origin at every output time (no ramp): the
+    components' sum sampled on the output grid by the excitation's synthesis
+    (``forces.excitation_grid.synthesise``, ``Re(sum a exp(i p) exp(-i w t))``, exact to about
+    1e-9 of the record's size), instead of the direct sum over components x outputs."""
+    times = output_grid(settings)
+    if waves.n_components == 0:
+        return np.zeros(times.size)
+    amplitude = (waves.amplitude * np.exp(1j * waves.phase))[:, None]
+    grid = synthesise(waves.omega, amplitude, float(times[-1]), settings.output_interval, samples=True)
+    return np.array(grid.values[:times.size, 0])
 
 
 def output_grid(settings) -> np.ndarray:

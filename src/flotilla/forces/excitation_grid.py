@@ -285,7 +285,7 @@ def taylor_terms(x: float, tolerance: float) -> int:
 
 
 def synthesise(omega, amplitudes, t_end: float, time_step: float | None = None, *,
-               tolerance: float = 1e-6) -> ExcitationGrid:
+               tolerance: float = 1e-6, samples: bool = False) -> ExcitationGrid:
     """Un-ramped excitation ``G(t_j)`` and ``G'(t_j)`` on a uniform grid covering ``[0, t_end]``.
 
     Parameters
@@ -300,6 +300,8 @@ def synthesise(omega, amplitudes, t_end: float, time_step: float | None = None, 
         so that ``N dt = t_end`` exactly. Given: used as is, ``N = ceil(t_end / dt)``.
     tolerance : relative accuracy target: interpolation error (through the default step) and,
         times 1e-3, the truncation of the Taylor series.
+    samples : the caller wants the grid values themselves (a record sampled at ``time_step``),
+        not an interpolation between them: no warning about a step coarse for interpolation.
 
     Returns
     -------
@@ -333,7 +335,7 @@ def synthesise(omega, amplitudes, t_end: float, time_step: float | None = None, 
         if not (np.isfinite(dt) and dt > 0.0):
             raise ValueError(f"time_step must be positive and finite, got {time_step!r}")
         n_int = max(1, math.ceil(t_end / dt * (1.0 - 1e-12)))
-        if (w_max * dt) ** 4 / 384.0 > tolerance:
+        if not samples and (w_max * dt) ** 4 / 384.0 > tolerance:
             logger.warning("excitation grid step %.4g s is coarse for %.4g rad/s: Hermite "
                            "interpolation error up to %.2g of an amplitude", dt, w_max,
                            (w_max * dt) ** 4 / 384.0)
