@@ -36,6 +36,7 @@ class _ProgressBar:
         self.enabled = enabled
         self.bar = None
         self.last = 0.0
+        self.compiling = False
         if enabled:
             from tqdm import tqdm
             self.bar = tqdm(total=duration, unit="s", unit_scale=False, desc="simulating",
@@ -51,7 +52,7 @@ class _ProgressBar:
             self.bar.set_description_str(self.COMPILING)
             self.compiling = True
             return
-        if getattr(self, "compiling", False):
+        if self.compiling:
             self.bar.set_description_str("simulating", refresh=False)
             self.compiling = False
             self.bar.reset(total=p.duration)        # the elapsed time and the estimate start with the loop

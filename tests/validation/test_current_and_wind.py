@@ -177,3 +177,18 @@ def test_moordyn_line_across_a_current_passes_half_its_drag_to_each_end():
     sway = results["force"].sel(body="post", dof="sway", source="connections").values
     drag = 0.5 * rho * cdn * d * U ** 2 * span
     np.testing.assert_allclose(sway[-5:].mean(), drag / 2, rtol=0.03)
+
+
+def test_frequency_domain_holds_the_weathervane_stiffness_of_the_current_load():
+    # c_mz(beta) tabulated every 5 deg from a sin(2 beta) [N m/(m/s)^2]; a flow along +x on a body
+    # yawed by psi goes at beta = -psi in body axes: M_z = c_mz(-psi) U^2, so K_66 = -dM_z/dpsi =
+    # c_mz'(0) U^2, the slope of the table's first interval, a sin(10 deg) / 5 deg (0.5 % below the
+    # 2 a of the smooth curve); central differences of a piecewise-linear load: 1e-6
+    from flotilla.frequency.linear import stiffness_matrix
+    U, a = 1.5, 4.0e6
+    data = _sliding(U, 1.0e5, 2.0e6)
+    data["bodies"][0]["current_load"] = {"table": [[float(x), 0, 0, 0, 0, 0, a * math.sin(2 * math.radians(x))]
+                                                   for x in range(0, 361, 5)]}
+    K = stiffness_matrix(build_model(data))
+    slope = a * math.sin(math.radians(10.0)) / math.radians(5.0)
+    np.testing.assert_allclose(K[5, 5], slope * U ** 2, rtol=1e-6)

@@ -44,10 +44,7 @@ from ..jit import inner_kernel
 from ..kinematics import Kinematics
 from ..waves.ramp import smooth_ramp
 from .excitation_grid import ExcitationGrid, evaluate_grid, frozen, smooth_ramp_scalar
-
-FLOW_NAMES: tuple[str, ...] = ("current", "wind")
-"""The flows with hull loads; each is a force source of the same name (``dynamics.registry``)."""
-
+from .point_loads import add_point_force, point_position
 
 @dataclass(frozen=True, eq=False)
 class FlowLoadModel:
@@ -203,7 +200,7 @@ def pack(model: FlowLoadModel) -> FlowLoadArrays:
         mean_speed=float(model.mean_speed), gusty=model.gust is not None, gust_values=frozen(values),
         gust_derivatives=frozen(derivatives), gust_time_step=float(step), ramp_duration=float(model.ramp_duration),
         speed_factor=f8(model.speed_factor), angles=f8(model.angles),
-        counts=np.ascontiguousarray(model.counts, dtype=np.int64), coefficients=f8(model.coefficients),
+        counts=i8(model.counts), coefficients=f8(model.coefficients),
         load_point=f8(model.load_point), yaw_rate=f8(model.yaw_rate),
         relative=np.ascontiguousarray(model.relative, dtype=np.bool_),
         shield_body=i8(model.shield_body), shield_by=i8(model.shield_by), shield_angles=f8(model.shield_angles),
@@ -217,17 +214,21 @@ def new_state(model: FlowLoadModel) -> FlowLoadState:
 
 
 @njit(cache=True, inline="always")
-def _interval(angles, n, beta):
-    """Index i of the table interval [angles[i], angles[i + 1]) holding beta (already brought
-    into [angles[0], angles[0] + 2 pi)), by bisection over the first n angles."""
+def _locate(angles, n, angle):
+    """(i, w): the interval [angles[i], angles[i + 1]] of a periodic table over its first n
+    angles [rad] (one period, increasing) holding ``angle`` [rad] once brought into that period,
+    and the weight ``w`` of row i + 1 for linear interpolation."""
+    start = angles[0]
+    x = angle - start
+    x = start + (x - 2.0 * np.pi * math.floor(x / (2.0 * np.pi)))
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if angles[mid] <= beta:
+        if angles[mid] <= x:
             lo = mid
         else:
             hi = mid
-    return lo
+    return lo, (x - angles[lo]) / (angles[lo + 1] - angles[lo])
 
 
 @inner_kernel
@@ -237,7 +238,6 @@ def _shielding(flow, body, position):
     shield_counts, shield_factors, shield_range, direction = flow.shield_counts, flow.shield_factors, \
         flow.shield_range, flow.direction
     factor = 1.0
-    two_pi = 2.0 * np.pi
     d = math.atan2(direction[1], direction[0])
     for k in range(shield_body.shape[0]):
         if shield_body[k] != body:
@@ -247,12 +247,7 @@ def _shielding(flow, body, position):
         distance = math.sqrt(rx * rx + ry * ry)
         if distance == 0.0 or distance > shield_range[k]:
             continue
-        start = shield_angles[k, 0]
-        theta = math.atan2(ry, rx) - d - start
-        theta = start + (theta - two_pi * math.floor(theta / two_pi))
-        n = shield_counts[k]
-        i = _interval(shield_angles[k], n, theta)
-        w = (theta - shield_angles[k, i]) / (shield_angles[k, i + 1] - shield_angles[k, i])
+        i, w = _locate(shield_angles[k], shield_counts[k], math.atan2(ry, rx) - d)
         factor *= shield_factors[k, i] + w * (shield_factors[k, i + 1] - shield_factors[k, i])
     return factor
 
@@ -261,7 +256,7 @@ def _shielding(flow, body, position):
 def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
     """Compiled :func:`flow_load` (the force kinds' signature, ``dynamics.registry``): adds the
     flow's hull loads at t [s] to ``out`` (B, 6) [N, N m]; rotation (B, 3, 3), velocity (B, 6)
-    [m/s, rad/s]; position (B, 3) [m] for the shielding."""
+    [m/s, rad/s]; position (B, 3) [m] (the load points, the shielding)."""
     active, direction, mean_speed, gusty = flow.active, flow.direction, flow.mean_speed, flow.gusty
     gust_values, gust_derivatives, gust_time_step = flow.gust_values, flow.gust_derivatives, flow.gust_time_step
     ramp_duration, speed_factor, angles, counts = flow.ramp_duration, flow.speed_factor, flow.angles, flow.counts
@@ -273,7 +268,6 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
     if gusty:
         evaluate_grid(gust_values, gust_derivatives, gust_time_step, t, gust)
         speed += smooth_ramp_scalar(t, ramp_duration) * gust[0]
-    two_pi = 2.0 * np.pi
     has_shields = shield_body.shape[0] > 0
     for b in range(out.shape[0]):
         n = counts[b]
@@ -293,27 +287,17 @@ def accumulate_flow_load(flow, state, t, position, rotation, velocity, out):
         # heading axes: the body's x axis projected on the horizontal plane (cos psi, sin psi)
         h = math.sqrt(S[0, 0] * S[0, 0] + S[1, 0] * S[1, 0])
         cp, sp = (S[0, 0] / h, S[1, 0] / h) if h > 0.0 else (1.0, 0.0)
-        start = angles[b, 0]
-        beta = math.atan2(cp * uy - sp * ux, cp * ux + sp * uy) - start
-        beta = start + (beta - two_pi * math.floor(beta / two_pi))
-        i = _interval(angles[b], n, beta)
-        w = (beta - angles[b, i]) / (angles[b, i + 1] - angles[b, i])
+        i, w = _locate(angles[b], n, math.atan2(cp * uy - sp * ux, cp * ux + sp * uy))
         c0 = (coefficients[b, i, 0] + w * (coefficients[b, i + 1, 0] - coefficients[b, i, 0])) * speed2
         c1 = (coefficients[b, i, 1] + w * (coefficients[b, i + 1, 1] - coefficients[b, i, 1])) * speed2
         c2 = (coefficients[b, i, 2] + w * (coefficients[b, i + 1, 2] - coefficients[b, i, 2])) * speed2
         c3 = (coefficients[b, i, 3] + w * (coefficients[b, i + 1, 3] - coefficients[b, i, 3])) * speed2
         c4 = (coefficients[b, i, 4] + w * (coefficients[b, i + 1, 4] - coefficients[b, i, 4])) * speed2
         c5 = (coefficients[b, i, 5] + w * (coefficients[b, i + 1, 5] - coefficients[b, i, 5])) * speed2
-        f0, f1, f2 = cp * c0 - sp * c1, sp * c0 + cp * c1, c2
-        m0, m1, m2 = cp * c3 - sp * c4, sp * c3 + cp * c4, c5
-        p = load_point[b]
-        a0 = S[0, 0] * p[0] + S[0, 1] * p[1] + S[0, 2] * p[2]
-        a1 = S[1, 0] * p[0] + S[1, 1] * p[1] + S[1, 2] * p[2]
-        a2 = S[2, 0] * p[0] + S[2, 1] * p[1] + S[2, 2] * p[2]
+        # the force acts at the load point (its moment about the CoG), the table's moments beside it
+        point = point_position(b, load_point[b], position, rotation)
+        add_point_force(b, point, cp * c0 - sp * c1, sp * c0 + cp * c1, c2, position, out)
         r = velocity[b, 5]
-        out[b, 0] += f0
-        out[b, 1] += f1
-        out[b, 2] += f2
-        out[b, 3] += m0 + a1 * f2 - a2 * f1
-        out[b, 4] += m1 + a2 * f0 - a0 * f2
-        out[b, 5] += m2 + a0 * f1 - a1 * f0 - yaw_rate[b] * abs(r) * r
+        out[b, 3] += cp * c3 - sp * c4
+        out[b, 4] += sp * c3 + cp * c4
+        out[b, 5] += c5 - yaw_rate[b] * abs(r) * r

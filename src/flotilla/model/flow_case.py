@@ -90,21 +90,14 @@ def hull_table(loaded: LoadedCase, load: HullLoad, field: str, density: float) -
     if not np.all(np.isfinite(table)):
         row = int(np.flatnonzero(~np.all(np.isfinite(table), axis=1))[0])
         raise CaseFileError(table_field, f"row {row} holds a value that is not finite", table[row].tolist())
-    angles = table[:, 0]
-    if np.any(np.diff(angles) <= 0.0):
-        raise CaseFileError(table_field, "angles must increase strictly from row to row [deg]", angles.tolist())
-    span = angles[-1] - angles[0]
     if load.symmetric:
-        if abs(angles[0]) > 1e-9 or abs(angles[-1] - 180.0) > 1e-9:
-            raise CaseFileError(table_field, "a symmetric table must run from 0 to 180 deg",
-                                [angles[0], angles[-1]])
+        angles = table[:, 0]
+        if np.any(np.diff(angles) <= 0.0) or abs(angles[0]) > 1e-9 or abs(angles[-1] - 180.0) > 1e-9:
+            raise CaseFileError(table_field, "a symmetric table must run from 0 to 180 deg, its angles increasing "
+                                "strictly from row to row", angles.tolist())
         table = _mirrored(table)
-    elif abs(span - 360.0) > 1e-9:
-        raise CaseFileError(table_field, f"the angles must cover one full turn (a span of 360 deg, e.g. 0 to 360); "
-                            f"they span {angles[0]:g} to {angles[-1]:g} deg (a 0-180 deg table needs "
-                            "'symmetric: true')", show_value=False)
     else:
-        table = _periodic_rows(table, table_field, "coefficients")
+        table = _periodic_rows(table, table_field, "coefficients", " (a 0-180 deg table needs 'symmetric: true')")
     coefficients = table[:, 1:].copy()
     if load.dimensionless is not None:
         s = load.dimensionless
@@ -116,24 +109,42 @@ def hull_table(loaded: LoadedCase, load: HullLoad, field: str, density: float) -
     return np.radians(table[:, 0]), coefficients
 
 
-def _periodic_rows(rows, field: str, what: str) -> np.ndarray:
+def _periodic_rows(rows, field: str, what: str, hint: str = "") -> np.ndarray:
     """Rows [angle [deg], value...] checked to increase strictly over exactly 360 deg with equal
-    end rows."""
+    end rows (``hint`` ends the message of a wrong span)."""
     table = np.array(rows, dtype=float)
     angles = table[:, 0]
     if np.any(np.diff(angles) <= 0.0):
         raise CaseFileError(field, "angles must increase strictly from row to row [deg]", angles.tolist())
     if abs(angles[-1] - angles[0] - 360.0) > 1e-9:
-        raise CaseFileError(field, f"the angles must cover one full turn (a span of 360 deg); they span "
-                            f"{angles[0]:g} to {angles[-1]:g} deg", show_value=False)
+        raise CaseFileError(field, f"the angles must cover one full turn (a span of 360 deg, e.g. 0 to 360); they "
+                            f"span {angles[0]:g} to {angles[-1]:g} deg{hint}", show_value=False)
     if np.any(np.abs(table[-1, 1:] - table[0, 1:]) > PERIOD_MATCH * max(float(np.max(np.abs(table[:, 1:]))), 1e-300)):
         raise CaseFileError(field, f"the rows at {angles[0]:g} and {angles[-1]:g} deg are the same direction and "
                             f"must hold the same {what}", [table[0].tolist(), table[-1].tolist()])
     return table
 
 
-def _shields(case, name: str) -> dict:
-    """The shielding pairs of the flow ``name``: FlowLoadModel's ``shield_*`` arrays."""
+def _padded(tables: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Periodic tables (angles [rad] (n_k,), values (n_k, ...)) or None (no table) stacked as
+    angles (K, n), values (K, n, ...) and counts (K,): each padded after its rows with its last
+    angle, zeros for an absent one."""
+    given = [t for t in tables if t is not None]
+    n_max = max([len(t[0]) for t in given], default=2)
+    tail = given[0][1].shape[1:] if given else ()
+    angles, values = np.zeros((len(tables), n_max)), np.zeros((len(tables), n_max) + tail)
+    counts = np.zeros(len(tables), dtype=np.int64)
+    for k, t in enumerate(tables):
+        if t is not None:
+            n = len(t[0])
+            angles[k, :n], values[k, :n], counts[k] = t[0], t[1], n
+            angles[k, n:] = t[0][-1]
+    return angles, values, counts
+
+
+def _shield_pairs(case) -> list[tuple]:
+    """Every body's shielding, checked: (body, shielding body, angles [rad], factors, range [m],
+    flows) per entry."""
     names = [b.name for b in case.bodies]
     pairs = []
     for b, body in enumerate(case.bodies):
@@ -144,24 +155,22 @@ def _shields(case, name: str) -> dict:
             if shield.by == body.name:
                 raise CaseFileError(f"{field}.by", "a body cannot shield itself", shield.by)
             table = _periodic_rows(shield.factors, f"{field}.factors", "factor")
-            if name in shield.flows:
-                pairs.append((b, names.index(shield.by), table,
-                              shield.max_distance if shield.max_distance is not None else math.inf))
-    n_max = max([len(p[2]) for p in pairs], default=2)
-    angles = np.zeros((len(pairs), n_max))
-    factors = np.zeros((len(pairs), n_max))
-    for k, (_, _, table, _) in enumerate(pairs):
-        n = len(table)
-        angles[k, :n], factors[k, :n] = np.radians(table[:, 0]), table[:, 1]
-        angles[k, n:] = angles[k, n - 1]
-    return dict(shield_body=np.array([p[0] for p in pairs], dtype=np.int64),
-                shield_by=np.array([p[1] for p in pairs], dtype=np.int64), shield_angles=angles,
-                shield_counts=np.array([len(p[2]) for p in pairs], dtype=np.int64), shield_factors=factors,
-                shield_range=np.array([p[3] for p in pairs], dtype=float))
+            pairs.append((b, names.index(shield.by), np.radians(table[:, 0]), table[:, 1],
+                          shield.max_distance if shield.max_distance is not None else math.inf, shield.flows))
+    return pairs
+
+
+def _shields(pairs: list[tuple], name: str) -> dict:
+    """FlowLoadModel's ``shield_*`` arrays of the pairs (:func:`_shield_pairs`) of the flow ``name``."""
+    mine = [p for p in pairs if name in p[5]]
+    angles, factors, counts = _padded([(p[2], p[3]) for p in mine])
+    return dict(shield_body=np.array([p[0] for p in mine], dtype=np.int64),
+                shield_by=np.array([p[1] for p in mine], dtype=np.int64), shield_angles=angles,
+                shield_counts=counts, shield_factors=factors, shield_range=np.array([p[4] for p in mine], dtype=float))
 
 
 def _flow_model(loaded: LoadedCase, name: str, flow, loads: list[HullLoad | None], factor_of, density: float,
-                gust=None, ramp_duration: float = 0.0) -> FlowLoadModel:
+                shields: list[tuple], gust=None, ramp_duration: float = 0.0) -> FlowLoadModel:
     n_bodies = len(loads)
     if flow is None:
         given = [k for k, load in enumerate(loads) if load is not None]
@@ -171,15 +180,7 @@ def _flow_model(loaded: LoadedCase, name: str, flow, loads: list[HullLoad | None
         return FlowLoadModel.none(name, n_bodies)
     tables = [hull_table(loaded, load, f"bodies[{k}].{name}_load", density) if load is not None else None
               for k, load in enumerate(loads)]
-    n_max = max([len(t[0]) for t in tables if t is not None], default=2)
-    angles = np.zeros((n_bodies, n_max))
-    coefficients = np.zeros((n_bodies, n_max, 6))
-    counts = np.zeros(n_bodies, dtype=np.int64)
-    for k, t in enumerate(tables):
-        if t is not None:
-            n = len(t[0])
-            angles[k, :n], coefficients[k, :n], counts[k] = t[0], t[1], n
-            angles[k, n:] = t[0][-1]
+    angles, coefficients, counts = _padded(tables)
     load_point = np.array([(load.load_point if load is not None and load.load_point is not None else [0.0] * 3)
                            for load in loads], dtype=float)
     factor = np.array([factor_of(k, load) for k, load in enumerate(loads)], dtype=float)
@@ -189,7 +190,7 @@ def _flow_model(loaded: LoadedCase, name: str, flow, loads: list[HullLoad | None
         coefficients=coefficients, load_point=load_point,
         yaw_rate=np.array([load.yaw_rate_coefficient if load is not None else 0.0 for load in loads]),
         relative=np.array([load.relative_velocity if load is not None else True for load in loads], dtype=bool),
-        **_shields(loaded.case, name))
+        **_shields(shields, name))
 
 
 def wind_profile(wind: Wind) -> WindProfile:
@@ -226,7 +227,7 @@ def compile_flows(loaded: LoadedCase, rest_position: np.ndarray) -> tuple[FlowLo
     case = loaded.case
     env = case.environment
     current, wind = env.current, env.wind
-    _shields(case, "")                     # every shielding entry checked, whatever the flows
+    shields = _shield_pairs(case)          # every shielding entry checked, whatever the flows
 
     def current_factor(k, load):
         z = load.reference_z if load is not None and load.reference_z is not None else 0.0
@@ -245,9 +246,9 @@ def compile_flows(loaded: LoadedCase, rest_position: np.ndarray) -> tuple[FlowLo
         return float(mean_wind_speed(wind.speed, wind.reference_height, z, wind_profile(wind))) / wind.speed
 
     current_model = _flow_model(loaded, "current", current, [b.current_load for b in case.bodies], current_factor,
-                                env.water_density)
+                                env.water_density, shields)
     gust = _gust_grid(wind, case.simulation.duration) if wind is not None else None
     wind_model = _flow_model(loaded, "wind", wind, [b.wind_load for b in case.bodies], wind_factor,
-                             wind.air_density if wind is not None else 1.225, gust=gust,
+                             wind.air_density if wind is not None else 1.225, shields, gust=gust,
                              ramp_duration=case.simulation.ramp_duration)
     return current_model, wind_model
