@@ -18,19 +18,24 @@ immutable); build a new reference for a new record.
 The struct holds one reference to each array's memory (numba's meminfo), taken when it is
 written and released when the :class:`RecordReference` is collected, so the arrays stay valid
 for compiled code that counts references (the entry kernels) and for code that does not (the
-kernels compiled with ``_nrt=False``, where a load is all a field read costs).
+kernels compiled with ``_nrt=False``, where a load is all a field read costs). The struct is
+written from Python: an array through numba's own runtime function for unboxing arrays
+(``NRT_adapt_ndarray_from_python``, called with ctypes), a scalar as its bytes; no compiled
+function per field type is loaded or compiled for it.
 """
 
 from __future__ import annotations
 
+import ctypes
+import sys
 import weakref
 from typing import Any
 
 import numpy as np
-from numba import njit, types
+from numba import types
 from numba.core import cgutils, imputils
-from numba.core.extending import (NativeValue, intrinsic, lower_getattr_generic, models, register_model,
-                                  typeof_impl, unbox)
+from numba.core.extending import NativeValue, lower_getattr_generic, models, register_model, typeof_impl, unbox
+from numba.core.runtime import _nrt_python
 from numba.core.typing.templates import AttributeTemplate, infer_getattr
 
 _ALIGNMENT = 64
@@ -70,9 +75,15 @@ class RecordReference:
         start = self._buffer.ctypes.data
         self.address = start + (-start) % _ALIGNMENT
         leaves = list(_leaves(context, value, self.numba_type.record, self.address))
-        for leaf, where in leaves:
-            _store_leaf(leaf, np.uintp(where))
-        arrays = [(leaf, where) for leaf, where in leaves if isinstance(leaf, np.ndarray)]
+        arrays = []            # where the struct holds a reference to an array's memory
+        try:
+            for leaf, leaf_type, where in leaves:
+                _store(context, leaf, leaf_type, where)
+                if isinstance(leaf_type, types.Array):
+                    arrays.append(where)
+        except BaseException:
+            _release_arrays(arrays, self._buffer)
+            raise
         weakref.finalize(self, _release_arrays, arrays, self._buffer)
 
     def __getattr__(self, name: str):
@@ -92,12 +103,12 @@ class RecordReference:
 
 
 def _leaves(context, value, numba_type, address: int):
-    """(leaf, address) of every array and scalar of the record ``value`` of numba type
-    ``numba_type`` whose native struct starts at ``address``, at the offsets of LLVM's layout of
-    numba's data representation (a struct of the fields' data types, or an array of them for a
+    """(leaf, numba type, address) of every array and scalar of the record ``value`` of numba
+    type ``numba_type`` whose native struct starts at ``address``, at the offsets of LLVM's layout
+    of numba's data representation (a struct of the fields' data types, or an array of them for a
     namedtuple of one type)."""
     if not isinstance(numba_type, types.BaseTuple):
-        yield value, address
+        yield value, numba_type, address
         return
     offset = 0
     for item, item_type in zip(value, numba_type.types):
@@ -108,10 +119,43 @@ def _leaves(context, value, numba_type, address: int):
         offset += context.get_abi_sizeof(data_type)
 
 
-def _release_arrays(arrays: list, buffer: np.ndarray) -> None:
-    """Release the references to the arrays' memory that the struct in ``buffer`` holds."""
-    for array, where in arrays:
-        _release_leaf(array, np.uintp(where))
+# numba's runtime, called from Python as numba's own unboxing calls it (with the GIL held:
+# releasing an array's memory may drop the last reference to the numpy array)
+_ADAPT_ARRAY = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.py_object, ctypes.c_void_p)(
+    _nrt_python.c_helpers["adapt_ndarray_from_python"])
+"""``NRT_adapt_ndarray_from_python(array, struct)``: write a numpy array's numba data
+representation (meminfo, parent, size, item size, data, shape, strides) at ``struct``, with a
+new reference to its memory (a meminfo that holds the array); 0 on success."""
+_RELEASE_MEMINFO = ctypes.PYFUNCTYPE(None, ctypes.c_void_p)(_nrt_python.c_helpers["MemInfo_release"])
+"""``NRT_MemInfo_release(meminfo)``: give back one reference to an array's memory."""
+
+
+def _store(context, leaf, leaf_type, where: int) -> None:
+    """Write ``leaf`` (numba type ``leaf_type``) in numba's data representation at address
+    ``where``; an array's memory gains a reference, held by the struct."""
+    size = context.get_abi_sizeof(context.get_data_type(leaf_type))
+    if isinstance(leaf_type, types.Array):
+        if size != 8 * (5 + 2 * leaf_type.ndim) or _ADAPT_ARRAY(leaf, where) != 0:
+            raise TypeError(f"cannot store an array of numba type {leaf_type} in a record reference")
+        return
+    if isinstance(leaf_type, RecordReferenceType):      # a nested reference: its address
+        data = ctypes.c_void_p(leaf.address).value.to_bytes(ctypes.sizeof(ctypes.c_void_p), sys.byteorder)
+    elif isinstance(leaf_type, types.Boolean):
+        data = bytes([1 if leaf else 0])           # numba stores a boolean as one byte
+    elif isinstance(leaf_type, (types.Integer, types.Float, types.Complex)):
+        data = np.asarray(leaf, dtype=np.dtype(str(leaf_type))).tobytes()
+    else:
+        raise TypeError(f"cannot store a field of numba type {leaf_type} in a record reference")
+    if len(data) != size:
+        raise TypeError(f"numba type {leaf_type}: {len(data)} bytes where the struct holds {size}")
+    ctypes.memmove(where, data, size)
+
+
+def _release_arrays(arrays: list[int], buffer: np.ndarray) -> None:
+    """Release the references to the arrays' memory that the struct in ``buffer`` holds (at the
+    addresses ``arrays``; an array's meminfo pointer is the first member of its struct)."""
+    for where in arrays:
+        _RELEASE_MEMINFO(ctypes.c_void_p.from_address(where).value)
 
 
 @typeof_impl.register(RecordReference)
@@ -154,42 +198,6 @@ def _reference_getattr(context, builder, typ: RecordReferenceType, value, attr: 
     index = record.fields.index(attr)
     field = builder.extract_value(loaded, index)
     return imputils.impl_ret_borrowed(context, builder, record.types[index], field)
-
-
-@intrinsic
-def _write_leaf(typingctx, value, address):
-    """Write ``value``'s data representation at ``address``; an array's memory gains a reference."""
-    def codegen(context, builder, signature, args):
-        leaf, where = args
-        leaf_type = signature.args[0]
-        data = context.data_model_manager[leaf_type].as_data(builder, leaf)
-        builder.store(data, builder.inttoptr(where, data.type.as_pointer()))
-        context.nrt.incref(builder, leaf_type, leaf)
-        return context.get_dummy_value()
-    return types.void(value, address), codegen
-
-
-@intrinsic
-def _drop_leaf(typingctx, value, address):
-    """Release the reference that :func:`_write_leaf` took for the array stored at ``address``
-    (``value`` only gives its type)."""
-    def codegen(context, builder, signature, args):
-        leaf_type = signature.args[0]
-        model = context.data_model_manager[leaf_type]
-        pointer = builder.inttoptr(args[1], model.get_data_type().as_pointer())
-        context.nrt.decref(builder, leaf_type, model.from_data(builder, builder.load(pointer)))
-        return context.get_dummy_value()
-    return types.void(value, address), codegen
-
-
-@njit(cache=True)
-def _store_leaf(value, address):
-    _write_leaf(value, address)
-
-
-@njit(cache=True)
-def _release_leaf(value, address):
-    _drop_leaf(value, address)
 
 
 __all__ = ["RecordReference", "RecordReferenceType"]
