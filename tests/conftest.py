@@ -17,6 +17,11 @@ the controller's environment. So the controller sets, once per run:
   compiled engine and, under CI, checks that numba wrote its cache into this folder.
 
 Both folders live in one temporary folder that the controller removes when the run ends.
+
+- ``FLOTILLA_FIRST_RUN=wait``: a ``flotilla run`` that a test starts on a cold numba cache
+  compiles the kernels in the foreground (``flotilla.engines.first_run``), instead of going on the
+  reference engine beside a background compile that would outlive the test;
+  ``tests/cli/test_first_run.py`` sets it back where it tests that path.
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ def _prepare_run_folder() -> Path | None:
         return None
     folder = Path(tempfile.mkdtemp(prefix="flotilla-test-run-"))
     os.environ[RUN_FOLDER_VARIABLE] = str(folder)
+    os.environ["FLOTILLA_FIRST_RUN"] = "wait"
     kept = os.environ.get("FLOTILLA_TEST_CACHE", "")
     if kept and not under_ci():
         Path(kept).mkdir(parents=True, exist_ok=True)

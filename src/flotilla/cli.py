@@ -38,6 +38,7 @@ class _ProgressBar:
         self.bar = None
         self.last = 0.0
         self.compiling = False
+        self.label = self.shown = "simulating"      # the description: wanted, shown
         if enabled:
             from tqdm import tqdm
             self.bar = tqdm(total=duration, unit="s", unit_scale=False, desc="simulating",
@@ -49,12 +50,23 @@ class _ProgressBar:
     def __call__(self, p) -> None:
         if self.bar is None:
             return
+        if self.label != self.shown:
+            self.bar.set_description_str(self.label, refresh=False)
+            self.shown = self.label
         if p.stage == "compiling":
-            self.bar.set_description_str(self.COMPILING)
+            self.shown = None
+            if p.compiled_functions:
+                from .jit import COLD_COMPILE_FUNCTIONS
+                share = min(99, round(100 * p.compiled_functions / COLD_COMPILE_FUNCTIONS))
+                self.bar.set_description_str(f"compiling kernels, once per installation: {share:2d} % "
+                                             f"({p.compiled_functions} functions)")
+            else:
+                self.bar.set_description_str(self.COMPILING)
             self.compiling = True
             return
         if self.compiling:
-            self.bar.set_description_str("simulating", refresh=False)
+            self.bar.set_description_str(self.label, refresh=False)
+            self.shown = self.label
             self.compiling = False
             self.bar.reset(total=p.duration)        # the elapsed time and the estimate start with the loop
         if p.time - self.last < p.duration / 500:
@@ -63,6 +75,20 @@ class _ProgressBar:
         self.last = p.time
         if p.wall_time > 0:
             self.bar.set_postfix_str(f"real-time factor {p.time / p.wall_time:.0f}", refresh=False)
+
+    def restart(self) -> None:
+        """The run starts again from t = 0 (on another engine)."""
+        self.label = "simulating"
+        if self.bar is not None:
+            self.bar.reset(total=self.bar.total)
+            self.last = 0.0
+
+    def write(self, text: str) -> None:
+        """Print ``text`` to stderr above the bar."""
+        if self.bar is not None:
+            self.bar.write(text, file=sys.stderr)
+        else:
+            print(text, file=sys.stderr)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -157,10 +183,33 @@ def cmd_run(args) -> int:
     _check_output_path(output)         # before the run, not after hours of it
     bar = _ProgressBar(model.settings.duration, enabled=not args.quiet)
     from .results.stream import ResultsStream
-    stream = ResultsStream(output, attributes={"startup_time_s": startup})    # written while it runs
+    from .engines import first_run
+
+    def run_on(engine: str, progress) -> "xr.Dataset":
+        stream = ResultsStream(output, attributes={"startup_time_s": startup})    # written while it runs
+        try:
+            return simulate(model, progress=progress, output=stream, engine=engine)
+        except first_run.KernelsReady:
+            stream.discard()
+            bar.restart()
+            raise
+
     try:
         with _terminate_as_interrupt():
-            ds = simulate(model, progress=bar, output=stream)
+            if first_run.wanted(model):
+                watch = first_run.CompileWatch(first_run.start_compile())
+                print("flotilla: the compiled kernels are not in this machine's numba cache yet. They are compiling "
+                      "in the background, once per installation (a few minutes; later runs load them in a second). "
+                      "Meanwhile this run goes on the reference engine, and moves to the compiled engine if they "
+                      "are ready first.", file=sys.stderr)
+                bar.label = "simulating on the reference engine while the kernels compile"
+                ds = first_run.run_while_compiling(model, watch, run_on, progress=bar,
+                                                   note=lambda text: bar.write(text))
+                if watch.failed():
+                    print(f"flotilla: warning: the background compile failed; see {first_run.log_path()} "
+                          "('flotilla compile' tries again)", file=sys.stderr)
+            else:
+                ds = run_on("auto", bar)
     except (SimulationError, RunInterrupted) as stop:
         bar.close()
         return _stopped_run(stop, output, startup)
@@ -658,7 +707,12 @@ def cmd_example_study(args) -> int:
 
 def cmd_compile(args) -> int:
     from .engines.compiled import compile_kernels
-    print(f"compiled engine kernels ready in {compile_kernels():.1f} s (numba cache)")
+    bar = _ProgressBar(1.0, enabled=sys.stderr.isatty())
+    try:
+        wall = compile_kernels(progress=bar)
+    finally:
+        bar.close()
+    print(f"compiled engine kernels ready in {wall:.1f} s (numba cache)")
     return 0
 
 

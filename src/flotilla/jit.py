@@ -87,3 +87,67 @@ def compiling(*entries) -> Iterator[None]:
             yield
         finally:
             fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+
+
+def compile_in_progress(*entries) -> bool:
+    """True if another process holds the compile lock of ``entries`` (:func:`compiling`): it is
+    compiling them now. False where the platform has no ``fcntl``."""
+    if fcntl is None or not entries:
+        return False
+    path = _lock_path(entries[0])
+    if not Path(path).exists():
+        return False
+    with open(path, "a") as handle:
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return True
+        fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+    return False
+
+
+def kernels_cached(*entries) -> bool:
+    """True if numba's cache holds machine code of every entry kernel of ``entries`` for this
+    machine, this numba and the present source, so that a first call loads it instead of
+    compiling (or if this process has them already). It reads numba's cache index (a private
+    part of numba, whose version the package bounds); if that cannot be read it answers True,
+    the answer that changes nothing."""
+    import hashlib
+    try:
+        for entry in entries:
+            if entry.signatures:
+                continue
+            overloads = entry._cache._cache_file._load_index()
+            magic = entry.targetctx.codegen().magic_tuple()
+            code = hashlib.sha256(entry.py_func.__code__.co_code).hexdigest()
+            if not any(key[1] == magic and key[2][0] == code for key in overloads):
+                return False
+    except Exception:         # noqa: BLE001 -- numba's layout changed: assume cached
+        return True
+    return True
+
+
+@contextlib.contextmanager
+def counting_compiles(callback: Callable[[int], None]) -> Iterator[None]:
+    """Within it, ``callback(n)`` after the n-th function numba compiles in this process (numba's
+    ``numba:compile`` events: compiles only, not loads from the cache); for a progress report."""
+    from numba.core import event
+
+    class _Counter(event.Listener):
+        count = 0
+
+        def on_start(self, ev) -> None:
+            pass
+
+        def on_end(self, ev) -> None:
+            _Counter.count += 1
+            callback(_Counter.count)
+
+    with event.install_listener("numba:compile", _Counter()):
+        yield
+
+
+COLD_COMPILE_FUNCTIONS = 270
+"""About how many functions a cold compile of the compiled engine compiles (numba's compile
+events of ``flotilla compile`` on an empty cache; ``benchmarks/results.md``): the scale of the
+progress shown meanwhile. Approximate: the progress stops short of 100 % if more."""

@@ -29,12 +29,15 @@ from ..waves.ramp import smooth_ramp
 class Progress:
     """Callback data: simulated time [s], duration [s], wall time of the stepping loop [s], and
     the stage: ``"simulating"``, or ``"compiling"`` while the compiled engine loads its kernels
-    from numba's cache or, on a first run on the machine, compiles them (minutes, once)."""
+    from numba's cache or, on a first run on the machine, compiles them (minutes, once);
+    ``compiled_functions``: while compiling, how many functions numba has compiled so far (of
+    about :data:`flotilla.jit.COLD_COMPILE_FUNCTIONS`)."""
 
     time: float
     duration: float
     wall_time: float
     stage: str = "simulating"
+    compiled_functions: int = 0
 
 
 def start_model(model):

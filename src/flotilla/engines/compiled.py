@@ -20,7 +20,7 @@ from ..errors import RunInterrupted, SimulationError, TruncatedResultsWarning
 from ..integrate import METHODS
 from ..integrate.runge_kutta import initial_step
 from ..control.sampled import HeldLoads, new_sampler
-from ..jit import compiling
+from ..jit import compiling, counting_compiles
 from ..kinematics import StateLayout
 from ..radiation.convolution import restart_far_field
 from ..record_reference import RecordReference
@@ -30,6 +30,9 @@ from .status import message
 
 CHUNKS = 200
 """Number of chunks a run is split into for progress reports."""
+
+ENTRY_KERNELS = (stepping.advance, rhs_kernel, breakdown_kernel, restart_far_field)
+"""The kernels Python calls (``flotilla.jit``): their first calls compile or load the rest."""
 
 
 def run(model, *, progress: Callable[[Progress], None] | None = None, stream=None) -> xr.Dataset:
@@ -57,7 +60,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     # the kernels receive both records by address (flotilla.record_reference); Python reads the namedtuples
     model_ref, state_ref = RecordReference(compiled), RecordReference(s)
     # the first calls compile (or load) the kernels, outside the timed loop; one process at a time
-    entries = (stepping.advance, rhs_kernel, breakdown_kernel, restart_far_field)
+    entries = ENTRY_KERNELS
     if progress is not None and not all(entry.signatures for entry in entries):
         progress(Progress(0.0, settings.duration, 0.0, stage="compiling"))
     # sampled controllers (flotilla.control): their first sample before f(0) and the outputs at 0
@@ -70,7 +73,11 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     longest_step = options.fixed_step if options.fixed_step is not None else options.max_step
     rows = None if stream is None else window_rows(stream.rows, longest_step, settings.output_interval,
                                                    chunk if sampler is not None else 0.0, len(output_times))
-    with compiling(*entries):
+    def compiled_so_far(count: int) -> None:
+        if progress is not None:
+            progress(Progress(0.0, settings.duration, 0.0, stage="compiling", compiled_functions=count))
+
+    with compiling(*entries), counting_compiles(compiled_so_far):
         outputs, method, control = _start(model, compiled, s, model_ref, state_ref, layout, tableau, options, rows)
     if sampler is not None:        # every call of advance ends exactly at its stop time
         control = control._replace(exact_stop=True)
@@ -174,11 +181,11 @@ def window_rows(rows: int, longest_step: float, output_interval: float, stop_int
     return int(min(n_out, max(rows, 2 * int(np.ceil(needed)) + 4)))
 
 
-def compile_kernels() -> float:
+def compile_kernels(progress: Callable[[Progress], None] | None = None) -> float:
     """Compile (or load from numba's cache) the compiled engine's kernels, by a 1-second run of
     the built-in example ``tc1`` in still water; returns the wall time [s]. Every case has the
     same kernel signatures, so this serves all later runs (``flotilla compile``: before a study or
-    in a container image)."""
+    in a container image). ``progress``: as for :func:`run` (the compile's stage only)."""
     import yaml
     from ..case.load import load_case
     from ..examples import example_path
@@ -188,7 +195,12 @@ def compile_kernels() -> float:
     data = yaml.safe_load(path.read_text())
     data["waves"] = {"type": "none"}
     data["simulation"].update(duration=1.0, output_interval=0.5, start_from="rest")
-    run(compile_case(load_case(yaml.safe_dump(data), base_directory=path.parent), progress=False))
+    def compile_stage(p: Progress) -> None:
+        if progress is not None and p.stage == "compiling":
+            progress(p)
+
+    run(compile_case(load_case(yaml.safe_dump(data), base_directory=path.parent), progress=False),
+        progress=compile_stage)
     return _time.perf_counter() - started
 
 
