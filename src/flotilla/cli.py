@@ -203,7 +203,15 @@ def cmd_run(args) -> int:
                       "Meanwhile this run goes on the reference engine, and moves to the compiled engine if they "
                       "are ready first.", file=sys.stderr)
                 bar.label = "simulating on the reference engine while the kernels compile"
-                ds = first_run.run_while_compiling(model, watch, run_on, progress=bar,
+
+                def shown(p) -> None:
+                    if watch.compiled_functions and bar.label != "simulating":
+                        from .jit import COLD_COMPILE_FUNCTIONS
+                        share = min(99, round(100 * watch.compiled_functions / COLD_COMPILE_FUNCTIONS))
+                        bar.label = f"simulating on the reference engine while the kernels compile ({share} %)"
+                    bar(p)
+
+                ds = first_run.run_while_compiling(model, watch, run_on, progress=shown,
                                                    note=lambda text: bar.write(text))
                 if watch.failed():
                     print(f"flotilla: warning: the background compile failed; see {first_run.log_path()} "
@@ -708,8 +716,15 @@ def cmd_example_study(args) -> int:
 def cmd_compile(args) -> int:
     from .engines.compiled import compile_kernels
     bar = _ProgressBar(1.0, enabled=sys.stderr.isatty())
+
+    def shown(p) -> None:
+        bar(p)
+        if bar.bar is None and p.compiled_functions:    # no terminal (a background compile): its log
+            from .engines.first_run import PROGRESS_LINE
+            print(f"{PROGRESS_LINE}{p.compiled_functions}", flush=True)
+
     try:
-        wall = compile_kernels(progress=bar)
+        wall = compile_kernels(progress=shown)
     finally:
         bar.close()
     print(f"compiled engine kernels ready in {wall:.1f} s (numba cache)")

@@ -129,3 +129,10 @@ def test_the_compile_shows_its_progress(capsys):
     bar(Progress(1.0, 100.0, 0.1))
     assert bar.bar.desc == "simulating"
     bar.close()
+
+
+def test_the_background_compiles_progress_is_read_from_its_log(tmp_path):
+    log = tmp_path / "compile.log"
+    assert first_run.compiled_so_far(log) == 0                      # not written yet
+    log.write_text("".join(f"{first_run.PROGRESS_LINE}{n}\n" for n in range(1, 200)) + "numba says something\n")
+    assert first_run.compiled_so_far(log) == 199

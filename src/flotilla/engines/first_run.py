@@ -91,6 +91,24 @@ _STARTED: list[subprocess.Popen] = []
 for: it outlives a run that ends first)."""
 
 
+PROGRESS_LINE = "compiled functions: "
+"""The start of the lines ``flotilla compile`` writes to its log, without a terminal, as numba
+compiles (the count follows)."""
+
+
+def compiled_so_far(log: Path) -> int:
+    """The last count of compiled functions in the background compile's log (0 if none)."""
+    try:
+        with open(log, "rb") as handle:
+            handle.seek(0, os.SEEK_END)
+            handle.seek(max(0, handle.tell() - 256))
+            tail = handle.read().decode("utf-8", "replace")
+    except OSError:
+        return 0
+    counts = [line[len(PROGRESS_LINE):] for line in tail.splitlines() if line.startswith(PROGRESS_LINE)]
+    return int(counts[-1]) if counts and counts[-1].strip().isdigit() else 0
+
+
 @dataclass
 class CompileWatch:
     """Whether the kernels compiled in the background are ready: the background process (None
@@ -100,6 +118,8 @@ class CompileWatch:
     ready_check: Callable[[], bool] | None = None
     last_check: float = field(default=0.0)
     ready: bool = False
+    compiled_functions: int = 0
+    """How many functions the background compile reports compiled so far (its log)."""
 
     def check(self) -> bool:
         """True once the kernels are ready (looked at every :data:`CHECK_INTERVAL` seconds)."""
@@ -110,6 +130,7 @@ class CompileWatch:
             return False
         self.last_check = now
         if self.process is not None and self.process.poll() is None:
+            self.compiled_functions = compiled_so_far(log_path())
             return False
         self.ready = self._cached()
         return self.ready
