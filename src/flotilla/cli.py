@@ -78,8 +78,9 @@ class _ProgressBar:
 
     def restart(self) -> None:
         """The run starts again from t = 0 (on another engine)."""
-        self.label = "simulating"
+        self.label = self.shown = "simulating"
         if self.bar is not None:
+            self.bar.set_description_str(self.label, refresh=False)
             self.bar.reset(total=self.bar.total)
             self.last = 0.0
 
