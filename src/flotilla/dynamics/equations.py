@@ -36,7 +36,6 @@ returns it per joint (``reaction_on_second_body``).
 from __future__ import annotations
 
 import logging
-import warnings
 
 import numpy as np
 
@@ -111,38 +110,19 @@ class EquationsOfMotion:
 
     # -- state --------------------------------------------------------------------------------
     def start_mooring(self, y0: np.ndarray) -> None:
-        """Start MoorDyn (if the model uses it) at the initial state: its input written to a
-        temporary folder (MoorDyn writes its logs beside the input), static lines at t = 0 (or,
-        with a settling time, lines released at -settle_time with the bodies held, reaching
-        t = 0 in equal steps of at most the coupling interval)."""
+        """Start MoorDyn (if the model uses it) at the initial state
+        (``lines.moordyn_coupling.start_coupling``: static lines at t = 0, or lines settled with
+        the bodies held)."""
         if self.model.moordyn is None:
             return
-        import tempfile
-        from pathlib import Path
-        from ..lines.moordyn_coupling import MoorDynSystem
-        coupling = self.model.moordyn
-        self._moordyn_folder = tempfile.TemporaryDirectory(prefix="flotilla-moordyn-")
-        copy = Path(self._moordyn_folder.name) / coupling.file_name
-        copy.write_text(coupling.input_text)
-        for name, text in coupling.extra_files:
-            (Path(self._moordyn_folder.name) / name).write_text(text)
-        self.mooring = MoorDynSystem(copy, body_indices=list(coupling.body_indices))
-        kinematics = self.layout.kinematics(y0)
-        settle = coupling.settle_time
-        with warnings.catch_warnings():
-            if settle > 0.0:   # the settling replaces MoorDyn's static solve: no warning about it
-                warnings.simplefilter("ignore", RuntimeWarning)
-            self.mooring.initialise(-settle, kinematics)
-        steps = int(np.ceil(settle / coupling.coupling_interval - 1e-9))
-        for k in range(steps):    # bodies held at their initial position, lines settle
-            self.mooring.step(-settle + settle * (k + 1) / steps, kinematics)
+        from ..lines.moordyn_coupling import start_coupling
+        self.mooring = start_coupling(self.model.moordyn, self.layout.kinematics(y0))
 
     def close(self) -> None:
         """Release MoorDyn, if any."""
         if self.mooring is not None:
             self.mooring.close()
             self.mooring = None
-            self._moordyn_folder.cleanup()
 
     def initial_state(self) -> np.ndarray:
         """The run's first state (:func:`initial_state`), which also starts the radiation memory."""
@@ -169,12 +149,10 @@ class EquationsOfMotion:
     # -- forces -------------------------------------------------------------------------------
     def applied_forces(self, t: float, kinematics: Kinematics) -> dict[str, np.ndarray]:
         """Every force except the radiation terms, each (B, 6) [N, N m]: the registered kinds
-        (``dynamics.registry``) by source, MoorDyn's in the connections, the user force."""
+        (``dynamics.registry``, MoorDyn's held force among them) by source, the user force."""
         m = self.model
         b = m.n_bodies
-        forces = reference_forces(m, t, kinematics, self)
-        if self.mooring is not None:
-            forces["connections"] = forces["connections"] + self.mooring.force
+        forces = reference_forces(m, t, kinematics, self)     # MoorDyn's held force among the connections
         forces["user"] = (user_force(m.user_force, m.body_names, t, kinematics)
                           if m.user_force is not None else np.zeros((b, 6))) + self.held_user_load
         return forces

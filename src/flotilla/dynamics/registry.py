@@ -51,6 +51,7 @@ from ..forces.excitation import excitation_force
 from ..lines.catenary_force import accumulate_catenary, catenary_forces
 from ..lines.catenary_force import new_state as new_catenary_state
 from ..lines.catenary_force import pack as pack_catenary
+from ..lines import moordyn_native
 
 FORCE_SOURCES: tuple[str, ...] = ("hydrostatic", "radiation", "excitation", "connections", "damping", "user",
                                    "drift", "sum_frequency", "current", "wind", "thrusters", "splash_zone")
@@ -160,6 +161,12 @@ FORCE_KINDS: tuple[ForceKind, ...] = (
               lambda model: splash_zone.new_state(model.splash_zone),
               lambda model, t, kinematics, run: splash_zone.splash_zone_force(model.splash_zone, t, kinematics),
               splash_zone.accumulate_splash_zone),
+    # MoorDyn's line loads, held over a step and updated after it (lines.moordyn_native); last, as
+    # the reference engine added them to the connections
+    ForceKind("moordyn", "connections", lambda model: moordyn_native.pack(model.moordyn),
+              lambda model: moordyn_native.new_state(model.moordyn, model.n_bodies),
+              lambda model, t, kinematics, run: moordyn_native.held_force(model.n_bodies, run),
+              moordyn_native.accumulate_moordyn),
 )
 """The registered force kinds, in the order they are summed (module docstring)."""
 
@@ -213,6 +220,7 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
     f_drift, f_sum_frequency = forces[:, :, DRIFT], forces[:, :, SUM_FREQUENCY]
     f_current, f_wind = forces[:, :, CURRENT], forces[:, :, WIND]
     a_thrusters, s_thrusters, f_thrusters = arrays.thrusters, states.thrusters, forces[:, :, THRUSTERS]
+    a_moordyn, s_moordyn = arrays.moordyn, states.moordyn
     hydrostatic.accumulate_hydrostatic(a_hydrostatic, s_hydrostatic, t, position, rotation, velocity, f_hydrostatic)
     excitation_grid.accumulate_excitation(a_excitation, s_excitation, t, position, rotation, velocity, f_excitation)
     springs.accumulate_springs(a_springs, s_springs, t, position, rotation, velocity, f_connections)
@@ -231,3 +239,4 @@ def accumulate_forces(arrays, states, t, position, rotation, velocity, forces):
     thrusters.accumulate_thrusters(a_thrusters, s_thrusters, t, position, rotation, velocity, f_thrusters)
     ballast.accumulate_ballast(a_ballast, s_ballast, t, position, rotation, velocity, f_hydrostatic)
     splash_zone.accumulate_splash_zone(a_splash_zone, s_splash_zone, t, position, rotation, velocity, f_splash_zone)
+    moordyn_native.accumulate_moordyn(a_moordyn, s_moordyn, t, position, rotation, velocity, f_connections)

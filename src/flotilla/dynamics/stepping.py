@@ -22,6 +22,7 @@ from numba import njit
 
 from ..jit import inner_kernel
 from ..integrate.runge_kutta import FACTOR_MAX, FACTOR_MIN, SAFETY
+from ..lines.moordyn_native import couple_step, line_tensions as moordyn_line_tensions
 from ..radiation.convolution import append_history_kernel, history_cache_kernel
 from .compiled import FROM_STEP_CACHE, breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
 from .event_location import dense_state, fire_events, locate_events
@@ -35,9 +36,11 @@ NOT_FINITE = -2
 CAPSIZED = -3
 TOO_MANY_STEPS = -4
 LINE_FAILED = -5     # a catenary line could not be solved (the catenary state's error holds line and status)
+MOORDYN_FAILED = -6  # a call to MoorDyn failed (the MoorDyn state's error says which, lines.moordyn_native)
 
 STATUS = {RUNNING: "running", FINISHED: "finished", STEP_TOO_SMALL: "step too small", NOT_FINITE: "not finite",
-          CAPSIZED: "capsized", TOO_MANY_STEPS: "too many steps", LINE_FAILED: "line failed"}
+          CAPSIZED: "capsized", TOO_MANY_STEPS: "too many steps", LINE_FAILED: "line failed",
+          MOORDYN_FAILED: "MoorDyn failed"}
 """Name of each status code (the engines' messages: ``engines.status``)."""
 
 Tableau = namedtuple("Tableau", ["A", "b", "e", "c", "beta", "exponent", "adaptive"])
@@ -55,8 +58,8 @@ there); False: a call ends at the first accepted step at or past ``t_stop``."""
 
 Outputs = namedtuple("Outputs", ["times", "y", "forces", "tensions", "lines", "reactions"])
 """The records at the output times (n_out,) [s]: y (n_out, n_y), forces (n_out, B, 6, N_SOURCES),
-tensions (n_out, n_springs), lines (n_out, n_lines, 2) [N] the catenary tensions, reactions
-(n_out, n_joints, 6) [N, N m]."""
+tensions (n_out, n_springs), lines (n_out, n_lines, 2) [N] the fairlead and anchor tensions of
+the catenary lines then of MoorDyn's lines, reactions (n_out, n_joints, 6) [N, N m]."""
 
 StepWork = namedtuple("StepWork", ["k", "y_stage", "y_new", "err", "f_new", "raw_end", "out_row", "end_delta",
                                    "before"])
@@ -150,8 +153,10 @@ def advance(m, s, tableau, options, t_stop, outputs):
     step control ``options`` (:data:`StepOptions`). s.counters: [steps, rejected, rhs
     evaluations, next output index]. Outputs are written at outputs.times (:data:`Outputs`).
     With joints every accepted state is projected onto them (``EquationsOfMotion.project``) and
-    s.joint_violation (2,) [m, rad] keeps the largest violation before a projection. Returns a
-    status code (module constants); on failure the time is s.clock[0] and the body
+    s.joint_violation (2,) [m, rad] keeps the largest violation before a projection. With MoorDyn
+    (``lines.moordyn_native``) each accepted step advances it to the step's end (its loads are
+    then held over the next step), before the step's outputs, which read its line tensions.
+    Returns a status code (module constants); on failure the time is s.clock[0] and the body
     s.bad_body[0] (or -1).
     """
     # every field before the loop: a field read inside it defeats numba's reference-count
@@ -160,6 +165,7 @@ def advance(m, s, tableau, options, t_stop, outputs):
     step_cache, cache, joint_violation, line_error = s.step_cache, s.history_cache, s.joint_violation, \
         s.forces.catenary.error
     work = s.step
+    md_arrays, md_state, n_catenary = m.forces.moordyn, s.forces.moordyn, s.forces.catenary.tension.shape[0]
     k, y_new, f_new, raw_end, out_row, end_delta, before = work.k, work.y_new, work.f_new, work.raw_end, \
         work.out_row, work.end_delta, work.before
     beta, exponent, adaptive, stages = tableau.beta, tableau.exponent, tableau.adaptive, tableau.b.shape[0]
@@ -252,6 +258,10 @@ def advance(m, s, tableau, options, t_stop, outputs):
         # contact, slack and break events: the step ends at the first one (dynamics.event_location)
         if has_events:
             t_new = locate_events(m, s, t, h, beta)
+        # MoorDyn to the step's end: its loads there are held over the next step (zero-order hold)
+        if couple_step(md_arrays, md_state, t_new, y_new, b_count) != 0:
+            clock[0] = t
+            return MOORDYN_FAILED
         if has_convolution:
             append_history_kernel(conv, memory, t, y[vel], f[vel], t_new, y_new[vel], f_new[vel])
         for i in range(n):
@@ -266,7 +276,10 @@ def advance(m, s, tableau, options, t_stop, outputs):
             for i in range(n):
                 y_out[j_out, i] = out_row[i]
             breakdown_kernel(output_times[j_out], out_row, m, s, forces_out[j_out], tensions_out[j_out],
-                             lines_out[j_out], reactions_out[j_out])
+                             lines_out[j_out, :n_catenary], reactions_out[j_out])
+            if moordyn_line_tensions(md_state, lines_out[j_out, n_catenary:]) != 0:
+                clock[0] = t_new
+                return MOORDYN_FAILED
             counters[3] += 1
         if has_events:
             fire_events(m, s, t_new, y_new, f_new)

@@ -2,9 +2,10 @@
 
 - ``reference`` (:mod:`.reference`): the numpy equations of motion
   (``dynamics.equations.EquationsOfMotion``) with the Python integrator (``flotilla.integrate``),
-  one Python call per right-hand side; it alone runs a Python user force or MoorDyn.
+  one Python call per right-hand side; it alone runs a Python user force.
 - ``compiled`` (:mod:`.compiled`): the numba kernels and stepping loop (``dynamics.compiled``,
-  ``dynamics.stepping``), no Python call per step.
+  ``dynamics.stepping``), no Python call per step; MoorDyn through its C API
+  (``lines.moordyn_native``).
 
 Both start from :func:`.common.start_model` (``simulation.start_from``) and
 ``dynamics.equations.initial_state``, build the same results (:func:`.common.results_dataset`)
@@ -27,14 +28,12 @@ ENGINE_NAMES = ("auto",) + tuple(ENGINES)
 
 def choose(model, engine: str = "auto") -> str:
     """The engine that runs ``model``: ``engine``, or for "auto" the compiled one unless the model
-    has a Python user force or MoorDyn (which need the reference engine)."""
+    has a Python user force (which needs the reference engine). MoorDyn runs in both."""
     if engine not in ENGINE_NAMES:
         raise ValueError(f"engine must be one of {ENGINE_NAMES}, got {engine!r}")
-    needs_python = model.user_force is not None or model.moordyn is not None
+    needs_python = model.user_force is not None
     if engine == "compiled" and model.user_force is not None:
         raise ValueError("the compiled engine cannot call a Python user force; use engine='reference'")
-    if engine == "compiled" and model.moordyn is not None:
-        raise ValueError("the compiled engine cannot call MoorDyn; use engine='reference'")
     if engine == "auto":
         return "reference" if needs_python else "compiled"
     return engine

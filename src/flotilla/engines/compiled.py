@@ -5,6 +5,7 @@ chunks of simulated time (progress between chunks), turns status codes into mess
 
 from __future__ import annotations
 
+import contextlib
 import time as _time
 import warnings
 from typing import Callable
@@ -22,6 +23,7 @@ from ..integrate.runge_kutta import initial_step
 from ..control.sampled import HeldLoads, new_sampler
 from ..jit import compiling
 from ..kinematics import StateLayout
+from ..lines import moordyn_native
 from ..radiation.convolution import restart_far_field
 from ..record_reference import RecordReference
 from .common import (Progress, add_control_results, integrator_options, output_grid, results_dataset, start_model,
@@ -43,8 +45,16 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     unchanged (the loop keeps its step size between calls). With sampled controllers the loop
     already stops at every sample with its steps cut there, so no stop is added: the window
     then holds at least the outputs of one progress chunk (``duration / CHUNKS``).
+    With MoorDyn (``lines.moordyn_native``) the loop calls MoorDyn's C API after every accepted
+    step; MoorDyn is started, and closed at the end, in Python (``moordyn_coupling.start_coupling``).
     Returns the results dataset (opened from the final file with a stream).
     """
+    with contextlib.ExitStack() as cleanup:
+        return _run(model, progress, stream, cleanup)
+
+
+def _run(model, progress, stream, cleanup: contextlib.ExitStack) -> xr.Dataset:
+    """:func:`run`, with MoorDyn's release on ``cleanup``."""
     model = start_model(model)
     settings = model.settings
     options = integrator_options(model)
@@ -54,6 +64,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     y, _ = initial_state(model)
     s = new_run_state(model, compiled, y, max_step=options.max_step if options.fixed_step is None else options.fixed_step,
                       step=stepping.new_step_work(tableau.n_stages, layout.size))
+    mooring = _start_moordyn(model, layout, s, cleanup)
     # the kernels receive both records by address (flotilla.record_reference); Python reads the namedtuples
     model_ref, state_ref = RecordReference(compiled), RecordReference(s)
     # the first calls compile (or load) the kernels, outside the timed loop; one process at a time
@@ -75,6 +86,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     if sampler is not None:        # every call of advance ends exactly at its stop time
         control = control._replace(exact_stop=True)
     line_error = s.forces.catenary.error
+    line_names = tuple(model.catenaries.names) + moordyn_native.line_names(model.moordyn, s.forces.moordyn)
     started = _time.perf_counter()
     status = stepping.RUNNING
     # the index on the output grid of the window's first row; the wall time [s] spent writing
@@ -96,7 +108,8 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
         part = slice(0, filled)
         results = results_dataset(model, options, outputs.y[part], outputs.forces[part], outputs.tensions[part],
                                   attributes, joint_forces=outputs.reactions[part], line_tensions=outputs.lines[part],
-                                  event_log=_event_log(s), first=window["first"], incident=incident)
+                                  line_names=line_names, event_log=_event_log(s), first=window["first"],
+                                  incident=incident)
         return add_control_results(results, sampler)
 
     def finish(filled: int, stop: dict | None = None) -> xr.Dataset:
@@ -154,6 +167,8 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
         raise stopped_results(finish, int(s.counters[3]), RunInterrupted(t), "interrupted", t, None) from None
     if status != stepping.FINISHED:
         t = float(s.clock[0])
+        if status == stepping.MOORDYN_FAILED:       # as the reference engine: MoorDyn's own error
+            moordyn_native.raise_failure(s.forces.moordyn, mooring)
         try:
             if status == stepping.LINE_FAILED:
                 _raise_line_error(model, layout, s.y, line_error, t)
@@ -209,11 +224,13 @@ def _start(model, compiled, s, model_ref, state_ref, layout: StateLayout, tablea
     outputs = stepping.Outputs(times=output_times, y=np.zeros((n_out, layout.size)),
                                forces=np.zeros((n_out, model.n_bodies, 6, N_SOURCES)),
                                tensions=np.zeros((n_out, model.springs.count)),
-                               lines=np.zeros((n_out, model.catenaries.count, 2)),
+                               lines=np.zeros((n_out, model.catenaries.count + len(s.forces.moordyn.lines), 2)),
                                reactions=np.zeros((n_out, model.joints.count, 6)))
     outputs.y[0] = s.y
-    breakdown_kernel(0.0, s.y, model_ref, state_ref, outputs.forces[0], outputs.tensions[0], outputs.lines[0],
-                     outputs.reactions[0])
+    breakdown_kernel(0.0, s.y, model_ref, state_ref, outputs.forces[0], outputs.tensions[0],
+                     outputs.lines[0, :model.catenaries.count], outputs.reactions[0])
+    if len(s.forces.moordyn.lines):          # MoorDyn's line tensions at t = 0 (lines.moordyn_native)
+        moordyn_native.line_tensions(s.forces.moordyn, outputs.lines[0, model.catenaries.count:])
     s.counters[:] = (0, 0, 1, 1)
     if adaptive:
         def rhs(t, state):
@@ -242,6 +259,19 @@ def _start(model, compiled, s, model_ref, state_ref, layout: StateLayout, tablea
         max_steps=int(options.max_steps), exact_stop=False)
     stepping.advance(model_ref, state_ref, method, control, 0.0, outputs)
     return outputs, method, control
+
+
+def _start_moordyn(model, layout: StateLayout, s, cleanup: contextlib.ExitStack):
+    """MoorDyn started at the run's initial state and attached to the run state ``s``
+    (``lines.moordyn_native``), released by ``cleanup``; None without MoorDyn."""
+    if model.moordyn is None:
+        return None
+    from ..lines.moordyn_coupling import start_coupling
+    mooring = start_coupling(model.moordyn, layout.kinematics(s.y))
+    cleanup.callback(mooring.close)
+    moordyn_native.attach(s.forces.moordyn, mooring)
+    cleanup.callback(moordyn_native.detach, s.forces.moordyn, mooring)
+    return mooring
 
 
 def _event_log(s) -> np.ndarray:

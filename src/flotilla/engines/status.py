@@ -5,8 +5,8 @@
 
 from __future__ import annotations
 
-from ..dynamics.stepping import (CAPSIZED, FINISHED, LINE_FAILED, NOT_FINITE, RUNNING, STEP_TOO_SMALL,
-                                 TOO_MANY_STEPS)
+from ..dynamics.stepping import (CAPSIZED, FINISHED, LINE_FAILED, MOORDYN_FAILED, NOT_FINITE, RUNNING,
+                                 STEP_TOO_SMALL, TOO_MANY_STEPS)
 from ..dynamics.tilt import tilt_message
 
 MESSAGES: dict[int, str] = {
@@ -18,6 +18,7 @@ MESSAGES: dict[int, str] = {
     CAPSIZED: "{tilt}",
     TOO_MANY_STEPS: "the maximum number of steps ({max_steps}) was reached",
     LINE_FAILED: "a mooring line could not be solved",
+    MOORDYN_FAILED: "a call to MoorDyn failed",
 }
 """Message of each status code; ``{min_step}``, ``{max_steps}`` and ``{tilt}`` are filled by
 :func:`message`."""

@@ -82,9 +82,11 @@ __all__ = [
     "MoorDynError",
     "MoorDynSystem",
     "check_moordyn_input",
+    "line_count",
     "moordyn_angle_rate_matrix",
     "moordyn_angles",
     "moordyn_rotation_matrix",
+    "start_coupling",
 ]
 
 
@@ -181,6 +183,33 @@ def _atof(text: str) -> float:
     return float(m.group(1)) if m else 0.0
 
 
+def _sections(lines: list[str]):
+    """(name, header index, first row index, end index or None if not closed) of each section
+    MoorDyn's reader finds in the file's ``lines`` (:data:`_SECTIONS`)."""
+    for names, skip in _SECTIONS:
+        header = next((i for i, text in enumerate(lines)
+                       if "---" in text and any(n in text.upper() for n in names)), None)
+        if header is None:
+            continue
+        start = header + skip
+        end = next((j for j in range(start, len(lines)) if "---" in lines[j]), None)
+        yield names[0], header, start, end
+
+
+def line_count(coupling) -> int:
+    """Number of MoorDyn lines of a model's ``moordyn`` (``model.MoorDynCoupling``): its line
+    names, or the rows of its input's LINES table (as :func:`check_moordyn_input` counts them;
+    MoorDyn's own count is checked against it when the compiled engine attaches to it)."""
+    if coupling.line_names is not None:
+        return len(coupling.line_names)
+    lines = [line.rstrip() for line in coupling.input_text.split("\n")]
+    for name, _, start, end in _sections(lines):
+        if name == "LINES":
+            return sum(1 for text in lines[start:end if end is not None else len(lines)]
+                       if len(text.split()) >= 7)
+    return 0
+
+
 def check_moordyn_input(path) -> Path:
     """Check a MoorDyn input file for the defects that make MoorDyn 2.7.2 crash or hang
     rather than report an error; returns the resolved path, raises :class:`MoorDynError`.
@@ -206,17 +235,11 @@ def check_moordyn_input(path) -> Path:
         return MoorDynError(f"invalid MoorDyn input file {where}: {message}")
 
     rows: dict[str, list[tuple[int, str]]] = {}
-    for names, skip in _SECTIONS:
-        header = next((i for i, text in enumerate(lines)
-                       if "---" in text and any(n in text.upper() for n in names)), None)
-        if header is None:
-            continue
-        start = header + skip
-        end = next((j for j in range(start, len(lines)) if "---" in lines[j]), None)
+    for name, header, start, end in _sections(lines):
         if end is None:
-            raise fail(f"section '{names[0]}' (line {header + 1}) is not closed by a dashed "
+            raise fail(f"section '{name}' (line {header + 1}) is not closed by a dashed "
                        f"line ('-----'); MoorDyn needs one after the last section", header)
-        rows[names[0]] = [(j, lines[j]) for j in range(start, end)]
+        rows[name] = [(j, lines[j]) for j in range(start, end)]
 
     n_lines = 0
     for j, text in rows.get("LINES", []):
@@ -313,6 +336,20 @@ def _error_excerpt(text: str, limit: int = 12) -> str:
     return "\n  ".join(picked)
 
 
+_STEP_ERROR = "MoorDyn reported an error integrating"
+"""The ``moordyn`` wrapper's message when ``MoorDyn_Step`` returns an error code."""
+
+_capsule_pointer = ctypes.PYFUNCTYPE(ctypes.c_void_p, ctypes.py_object, ctypes.c_char_p)(
+    ("PyCapsule_GetPointer", ctypes.pythonapi))
+"""The pointer a ``moordyn`` wrapper's capsule holds (its name: b"MoorDyn", b"MoorDynLine")."""
+
+
+def _non_finite_loads(shape: tuple, expected: int) -> str:
+    """The reason of a failure to read MoorDyn's loads: ``shape`` of what it returned."""
+    return (f"MoorDyn returned {shape} values" + ("" if shape != (expected,) else " with non-finite entries")
+            + f", expected {expected} finite ones")
+
+
 # ---------------------------------------------------------------------------------------------
 # The coupling.
 # ---------------------------------------------------------------------------------------------
@@ -340,7 +377,8 @@ class MoorDynSystem:
     """
 
     def __init__(self, input_file, *, body_indices=None, reference_offsets=None,
-                 quiet: bool = True):
+                 quiet: bool = True, folder=None):
+        self._input_folder = folder    # a TemporaryDirectory removed by close()
         self.path = check_moordyn_input(input_file)
         try:
             import moordyn  # deferred: an optional dependency
@@ -448,6 +486,53 @@ class MoorDynSystem:
         step): force and moment about each CoG, global axes."""
         self._require_initialised("force")
         return self._force.copy()
+
+    @property
+    def start_time(self) -> float:
+        """Flotilla time [s] of MoorDyn's time zero (:meth:`initialise`'s ``t0``)."""
+        self._require_initialised("start_time")
+        return self._t0
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(n, 6) MoorDyn's positions of the coupled bodies at :attr:`time`: reference point
+        [m] and MoorDyn's angles [rad] (the start of the next step)."""
+        self._require_initialised("positions")
+        return self._x.copy()
+
+    # -- the compiled engine's view (lines.moordyn_native) --------------------------------------
+    @property
+    def pointer(self) -> int:
+        """Address of the MoorDyn instance (the C API's ``MoorDyn``), for compiled code."""
+        self._require_open("pointer")
+        return _capsule_pointer(self._system, b"MoorDyn")
+
+    def line_pointers(self) -> tuple[int, ...]:
+        """Addresses of the line instances (``MoorDynLine``), MoorDyn line 1 first."""
+        self._require_open("line_pointers")
+        return tuple(_capsule_pointer(self._md.GetLine(self._system, k), b"MoorDynLine")
+                     for k in range(1, self.n_lines + 1))
+
+    def resume(self, time: float, positions: np.ndarray, force: np.ndarray) -> None:
+        """Take back MoorDyn's state after compiled code advanced it to ``time`` [s]: the
+        coupled bodies' MoorDyn ``positions`` (n, 6) there and the held ``force`` (B, 6)."""
+        self._require_initialised("resume")
+        self._time = float(time)
+        self._x = np.array(positions, dtype=float).reshape(self.n_coupled_bodies, 6)
+        self._force = np.array(force, dtype=float).reshape(self._n_bodies, 6)
+
+    def failed_natively(self, what: str, t_from: float, t_to: float, code: int = 0):
+        """Raise the :class:`MoorDynError` of a failure of compiled code's call to MoorDyn,
+        worded as this class's own: ``what`` "step" (MoorDyn_Step returned ``code`` advancing
+        from ``t_from`` to ``t_to``), "loads" (it returned non-finite loads at ``t_to``) or
+        "tension" (a tension getter returned ``code``)."""
+        if what == "step":
+            self._fail(f"advance from t = {t_from:.9g} s to {t_to:.9g} s", t_from, _STEP_ERROR)
+        if what == "loads":
+            self._time = t_to
+            n = 6 * self.n_coupled_bodies
+            self._fail("loads", t_to, _non_finite_loads((n,), n))
+        self._fail("read the line tensions", t_from, f"MoorDyn returned the error code {code}")
 
     def log_text(self) -> str:
         """MoorDyn's warnings and errors so far (its log file), and its console output while
@@ -594,6 +679,9 @@ class MoorDynSystem:
             with contextlib.suppress(Exception):
                 self._md.Close(system)
         self._cleanup_logs()
+        folder, self._input_folder = getattr(self, "_input_folder", None), None
+        if folder is not None:
+            folder.cleanup()
 
     def __enter__(self) -> "MoorDynSystem":
         return self
@@ -701,9 +789,7 @@ class MoorDynSystem:
         n = self.n_coupled_bodies
         f = np.asarray(raw, dtype=float)
         if f.shape != (6 * n,) or not np.all(np.isfinite(f)):
-            self._fail("loads", t, f"MoorDyn returned {f.shape} values"
-                       + ("" if f.shape != (6 * n,) else " with non-finite entries")
-                       + f", expected {6 * n} finite ones")
+            self._fail("loads", t, _non_finite_loads(f.shape, 6 * n))
         f = f.reshape(n, 6)
         rot = moordyn_rotation_matrix(x[:, 3:])
         arm = np.einsum("nij,nj->ni", rot, self.reference_offsets)
@@ -726,3 +812,34 @@ class MoorDynSystem:
             log = _error_excerpt(Path(self._log_path).read_text(errors="replace"))
         raise MoorDynError(f"MoorDyn failed to {what} (input file {self.path}): {reason}"
                            + (f"\n  {log}" if log else ""))
+
+
+def start_coupling(coupling, kinematics: Kinematics) -> MoorDynSystem:
+    """The MoorDyn system of a model's ``moordyn`` (``model.MoorDynCoupling``) started at the
+    run's initial ``kinematics`` (both engines): its input (and the files beside it) written to
+    a temporary folder that the system removes when closed (MoorDyn writes its logs beside the
+    input), static lines at t = 0, or, with a settling time, lines released at ``-settle_time``
+    with the bodies held, reaching t = 0 in equal steps of at most the coupling interval."""
+    folder = tempfile.TemporaryDirectory(prefix="flotilla-moordyn-")
+    try:
+        copy = Path(folder.name) / coupling.file_name
+        copy.write_text(coupling.input_text)
+        for name, text in coupling.extra_files:
+            (Path(folder.name) / name).write_text(text)
+        system = MoorDynSystem(copy, body_indices=list(coupling.body_indices), folder=folder)
+    except BaseException:
+        folder.cleanup()
+        raise
+    try:
+        settle = coupling.settle_time
+        with warnings.catch_warnings():
+            if settle > 0.0:   # the settling replaces MoorDyn's static solve: no warning about it
+                warnings.simplefilter("ignore", RuntimeWarning)
+            system.initialise(-settle, kinematics)
+        steps = int(np.ceil(settle / coupling.coupling_interval - 1e-9))
+        for k in range(steps):    # bodies held at their initial position, lines settle
+            system.step(-settle + settle * (k + 1) / steps, kinematics)
+    except BaseException:
+        system.close()
+        raise
+    return system
