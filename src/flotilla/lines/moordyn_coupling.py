@@ -516,7 +516,8 @@ class MoorDynSystem:
     def resume(self, time: float, positions: np.ndarray, force: np.ndarray) -> None:
         """Take back MoorDyn's state after compiled code advanced it to ``time`` [s]: the
         coupled bodies' MoorDyn ``positions`` (n, 6) there and the held ``force`` (B, 6)."""
-        self._require_initialised("resume")
+        if not self._initialised:     # no other check: a failed system takes its state back too
+            raise MoorDynError(f"{self.path}: resume: call initialise(t0, kinematics) first")
         self._time = float(time)
         self._x = np.array(positions, dtype=float).reshape(self.n_coupled_bodies, 6)
         self._force = np.array(force, dtype=float).reshape(self._n_bodies, 6)
