@@ -98,6 +98,24 @@ def test_native_step_equals_the_python_coupling_exactly():
         np.testing.assert_array_equal(native.force, python.force)
 
 
+def test_moordyn_cases_share_the_compiled_signature_of_every_case():
+    """The MoorDyn records have the same numba types whatever the case (a model without MoorDyn
+    carries a zero instance and empty arrays): no second compile of the stepping loop."""
+    import numba
+    from flotilla.dynamics.compiled import new_run_state, pack_model
+    from flotilla.dynamics.equations import initial_state
+    from support.cases import cuboid_case
+
+    def signature(model):
+        compiled = pack_model(model)
+        run = new_run_state(model, compiled, initial_state(model)[0], max_step=0.2)
+        return numba.typeof(compiled), numba.typeof(run)
+
+    plain = signature(build_model(cuboid_case(simulation={"duration": 20.0})))
+    assert signature(build_model(_case(CUBOID, duration=1.0))) == plain
+    assert signature(build_model(_case(BARGE, duration=1.0))) == plain
+
+
 def test_auto_picks_the_compiled_engine_for_moordyn():
     model = build_model(_case(CUBOID, duration=1.0))
     assert choose(model) == "compiled"
