@@ -45,6 +45,12 @@ step. The coupling is therefore explicit (loosely coupled, as in OpenFAST's glue
    so the fairlead path is continuous and ends exactly at the new position; the loads at
    ``t_n+1`` become the held force of the next step. Rejected steps never reach MoorDyn.
 
+The compiled engine couples MoorDyn in the same way from its stepping loop, through MoorDyn's C
+API (:mod:`flotilla.lines.moordyn_native`): this class starts MoorDyn (:func:`start_coupling`),
+hands its instance over (:attr:`MoorDynSystem.pointer`, :meth:`MoorDynSystem.line_pointers`)
+and takes its state back (:meth:`MoorDynSystem.resume`); a failure of a native call is worded
+here (:meth:`MoorDynSystem.failed_natively`) as the same failure of this class's own.
+
 Coupling error: the mooring force lags the motion by up to one step (half a step on average),
 a first-order error O(dt) in the force whatever the order of the integrator. For a mooring
 stiffness ``k`` acting on a mode of natural frequency ``omega`` the lag acts like a negative
