@@ -61,12 +61,13 @@ def _assert_close(fast, ref, variable: str, tolerance: float) -> None:
     np.testing.assert_allclose(a, b, rtol=0.0, atol=tolerance * scale, err_msg=variable)
 
 
-def test_native_step_equals_the_python_coupling_exactly():
+def test_native_step_equals_the_python_coupling_exactly(tmp_path):
     """Two MoorDyn instances of the cuboid's chains, one advanced by ``MoorDynSystem.step`` (the
     moordyn wrapper), one by the compiled ``couple_step`` through the C API, along the same
     random path whose rotation reaches 120 deg (MoorDyn's angles unwrap through +-180 deg):
     the loads and the line tensions are the same numbers (bitwise), and the clock too."""
-    path = example_path("cuboid_moordyn").parent / CUBOID["moordyn"]["input_file"]
+    path = tmp_path / "cuboid_moordyn.dat"      # MoorDyn writes its outputs beside its input
+    path.write_text((example_path("cuboid_moordyn").parent / CUBOID["moordyn"]["input_file"]).read_text())
     coupling = build_model(_case(CUBOID, duration=1.0)).moordyn
     assert line_count(coupling) == 4
     y = np.zeros(13)
