@@ -16,7 +16,7 @@ from ..dynamics.contacts import contact_outputs, events_table
 from ..dynamics.registry import FORCE_SOURCES
 from ..errors import ModelError, PhysicsWarning
 from ..forces.cranes import crane_outputs
-from ..forces.excitation_grid import synthesise
+from ..forces.excitation_grid import GridSynthesis
 from ..integrate import IntegrationOptions
 from ..kinematics import StateLayout
 from ..radiation.convolution import MAX_STEP_SAMPLES
@@ -76,20 +76,19 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
     the hawsers' tensions (after the other lines in ``line_tension``, equal at both ends), the
     fenders' forces and deflections are computed here from the output states.
     ``first``: the index of the first output of ``y_out`` on the output grid (0, or the first
-    row of a chunk written by ``results.stream``); ``incident``: the whole record of
-    :func:`wave_record` when the caller already has it (computed here otherwise).
+    row of a chunk written by ``results.stream``); ``incident``: the run's :class:`WaveRecord`
+    (one is made here if None; a streamed run keeps one for its chunks).
     """
     settings = model.settings
     layout = StateLayout(model.n_bodies, model.radiation.n_states)
     n_out, n_bodies = y_out.shape[0], model.n_bodies
-    rows = slice(first, first + n_out)
-    output_times = output_grid(settings)[rows]          # fewer for a run that stopped
+    output_times = output_window(settings, first, n_out)
     q = y_out[:, layout.quaternion].reshape(n_out, n_bodies, 4)
     motion = np.concatenate([y_out[:, layout.position].reshape(n_out, n_bodies, 3),
                              euler_from_quaternion(q)], axis=2)
     velocity = y_out[:, layout.velocity].reshape(n_out, n_bodies, 6)
-    incident = wave_record(model.waves, settings) if incident is None else incident
-    eta = incident[rows] * smooth_ramp(output_times, settings.ramp_duration)
+    incident = WaveRecord(model.waves, settings) if incident is None else incident
+    eta = incident.rows(first, n_out) * smooth_ramp(output_times, settings.ramp_duration)
     joints = model.joints
     if joint_forces is None:
         joint_forces = np.zeros((n_out, joints.count, 6))
@@ -157,20 +156,67 @@ def _with_cranes(dataset: xr.Dataset, model, times: np.ndarray, y_out: np.ndarra
 def wave_record(waves, settings) -> np.ndarray:
     """The incident elevation [m] at the global origin at every output time (no ramp): the
     components' sum sampled on the output grid by the excitation's synthesis
-    (``forces.excitation_grid.synthesise``, ``Re(sum a exp(i p) exp(-i w t))``, exact to about
-    1e-9 of the record's size), instead of the direct sum over components x outputs."""
-    times = output_grid(settings)
-    if waves.n_components == 0:
-        return np.zeros(times.size)
-    amplitude = (waves.amplitude * np.exp(1j * waves.phase))[:, None]
-    grid = synthesise(waves.omega, amplitude, float(times[-1]), settings.output_interval, samples=True)
-    return np.array(grid.values[:times.size, 0])
+    (``forces.excitation_grid.GridSynthesis``, ``Re(sum a exp(i p) exp(-i w t))``, exact to about
+    1e-9 of the record's size), instead of the direct sum over components x outputs. The
+    engines take it a chunk at a time (:class:`WaveRecord`), the same numbers."""
+    return WaveRecord(waves, settings).rows(0, output_count(settings))
+
+
+class WaveRecord:
+    """The incident elevation [m] at the global origin at the output times (no ramp), a few
+    outputs at a time: :meth:`rows` synthesises only the blocks of the output grid it needs
+    (``forces.excitation_grid.GridSynthesis`` on the output grid, the numbers of the whole
+    record bit for bit) and keeps the last two, so a run streamed in chunks holds two blocks
+    of the record (at most 2 x 2^21 / (n_components + 2) outputs, or 2 x 16,384), never all
+    of it."""
+
+    KEPT_BLOCKS = 2
+
+    def __init__(self, waves, settings):
+        self.n_outputs = output_count(settings)
+        self.synthesis = None
+        if waves.n_components:
+            amplitude = (waves.amplitude * np.exp(1j * waves.phase))[:, None]
+            last = float(output_window(settings, self.n_outputs - 1, 1)[0])
+            self.synthesis = GridSynthesis(waves.omega, amplitude, last, settings.output_interval, samples=True)
+        self._blocks: dict[int, np.ndarray] = {}
+
+    def rows(self, first: int, count: int) -> np.ndarray:
+        """(count,) the elevation [m] at the outputs ``first .. first + count - 1``."""
+        out = np.zeros(int(count))
+        if self.synthesis is None or count <= 0:
+            return out
+        size = self.synthesis.block_rows
+        for block in range(first // size, (first + count - 1) // size + 1):
+            values = self._block(block)
+            lo, hi = max(first, block * size), min(first + count, block * size + values.size)
+            out[lo - first:hi - first] = values[lo - block * size:hi - block * size]
+        return out
+
+    def _block(self, block: int) -> np.ndarray:
+        if block not in self._blocks:
+            size = self.synthesis.block_rows
+            values, derivatives = np.zeros((size, 1)), np.zeros((size, 1))
+            written = self.synthesis.fill(block, values, derivatives)
+            while len(self._blocks) >= self.KEPT_BLOCKS:
+                self._blocks.pop(next(iter(self._blocks)))
+            self._blocks[block] = values[:written, 0].copy()
+        return self._blocks[block]
+
+
+def output_count(settings) -> int:
+    """Number of outputs: every output_interval from 0 to the duration."""
+    return int(np.floor(settings.duration / settings.output_interval + 1e-9)) + 1
+
+
+def output_window(settings, first: int, count: int) -> np.ndarray:
+    """(count,) the output times [s] ``first .. first + count - 1`` (those of :func:`output_grid`)."""
+    return np.arange(int(first), int(first) + int(count)) * settings.output_interval
 
 
 def output_grid(settings) -> np.ndarray:
     """Output times [s]: every output_interval from 0 to the duration."""
-    n_out = int(np.floor(settings.duration / settings.output_interval + 1e-9)) + 1
-    return np.arange(n_out) * settings.output_interval
+    return output_window(settings, 0, output_count(settings))
 
 
 def worst_body(model, y: np.ndarray) -> str | None:

@@ -17,6 +17,7 @@ from ..dynamics.compiled import CONVOLVE_DIRECTLY, breakdown_kernel, new_run_sta
 from ..dynamics.equations import initial_state
 from ..dynamics.registry import N_SOURCES
 from ..errors import RunInterrupted, SimulationError, TruncatedResultsWarning
+from ..forces.excitation_grid import GridWindow, grid_end
 from ..integrate import METHODS
 from ..integrate.runge_kutta import initial_step
 from ..control.sampled import HeldLoads, new_sampler
@@ -24,8 +25,9 @@ from ..jit import compiling
 from ..kinematics import StateLayout
 from ..radiation.convolution import restart_far_field
 from ..record_reference import RecordReference
-from .common import (Progress, add_control_results, integrator_options, output_grid, results_dataset, start_model,
-                     stopped_results, wave_record)
+from ..model.plausibility import check_held_outputs
+from .common import (Progress, WaveRecord, add_control_results, integrator_options, output_count, output_window,
+                     results_dataset, start_model, stopped_results)
 from .status import message
 
 CHUNKS = 200
@@ -43,7 +45,14 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     unchanged (the loop keeps its step size between calls). With sampled controllers the loop
     already stops at every sample with its steps cut there, so no stop is added: the window
     then holds at least the outputs of one progress chunk (``duration / CHUNKS``).
-    Returns the results dataset (opened from the final file with a stream).
+
+    The grids of the loads synthesised in time (``forces.excitation_grid``: the excitation, the
+    second-order loads) are held a window of a few blocks at a time in the run state, moved
+    forward between calls of ``stepping.advance`` (:func:`grid_windows`); a call that would
+    run past a window stops one step before its end instead, without cutting a step
+    (:func:`_grid_stop`), which leaves the results unchanged. So memory does not grow with the
+    duration when the outputs stream. Returns the results dataset (opened from the final file
+    with a stream).
     """
     model = start_model(model)
     settings = model.settings
@@ -66,10 +75,12 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
         sampler.sample(0.0, s.y)
     duration = settings.duration
     chunk = duration / CHUNKS
-    output_times = output_grid(settings)
+    n_out = output_count(settings)
     longest_step = options.fixed_step if options.fixed_step is not None else options.max_step
     rows = None if stream is None else window_rows(stream.rows, longest_step, settings.output_interval,
-                                                   chunk if sampler is not None else 0.0, len(output_times))
+                                                   chunk if sampler is not None else 0.0, n_out)
+    check_held_outputs(model, rows)      # a run holding every output must fit in memory
+    windows = grid_windows(model, s)
     with compiling(*entries):
         outputs, method, control = _start(model, compiled, s, model_ref, state_ref, layout, tableau, options, rows)
     if sampler is not None:        # every call of advance ends exactly at its stop time
@@ -78,9 +89,13 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     started = _time.perf_counter()
     status = stepping.RUNNING
     # the index on the output grid of the window's first row; the wall time [s] spent writing
-    # windows to the stream (not the stepping loop's: integration_wall_time_s leaves it out)
+    # windows to the stream and synthesising the grids' windows (not the stepping loop's:
+    # integration_wall_time_s leaves them out)
     window = {"first": 0, "writing": 0.0}
-    incident = wave_record(model.waves, settings) if stream is not None else None
+    incident = WaveRecord(model.waves, settings) if stream is not None else None
+
+    def outside_loop() -> float:
+        return window["writing"] + sum(grid.synthesis_wall_time for grid in windows)
 
     def record(filled: int, stop: dict | None = None) -> xr.Dataset:
         """The results of the first ``filled`` outputs of the window (all of them when the run
@@ -88,7 +103,7 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
         attributes = {"engine": "compiled", "integrator_steps": int(s.counters[0]),
                       "integrator_rejected_steps": int(s.counters[1]),
                       "integrator_rhs_evaluations": int(s.counters[2]),
-                      "integration_wall_time_s": float(_time.perf_counter() - started - window["writing"]),
+                      "integration_wall_time_s": float(_time.perf_counter() - started - outside_loop()),
                       **(stop or {})}
         if model.joints.count:   # the drift of one step, before it was projected away
             attributes["joint_step_violation_max_m"] = float(s.joint_violation[0])
@@ -122,12 +137,12 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
             array[1:] = 0.0
         window["first"] += filled - 1
         first = window["first"]
-        outputs = outputs._replace(times=np.ascontiguousarray(output_times[first:first + rows]))
+        outputs = outputs._replace(times=output_window(settings, first, min(rows, n_out - first)))
         s.counters[3] = 1
 
     def window_stop() -> float:
         """The latest time a call of advance may stop without passing the window's end."""
-        if stream is None or window["first"] + rows >= len(output_times):
+        if stream is None or window["first"] + rows >= n_out:
             return np.inf
         return float(outputs.times[-1]) - longest_step
 
@@ -142,7 +157,10 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
                 if s.clock[0] >= window_stop():
                     flush()
                 stop = min(stop, window_stop())
-            status = stepping.advance(model_ref, state_ref, method, control, stop, outputs)
+            stop, exact = _grid_stop(windows, float(s.clock[0]), stop, control.exact_stop, longest_step)
+            status = stepping.advance(model_ref, state_ref, method,
+                                      control if exact == control.exact_stop else control._replace(exact_stop=exact),
+                                      stop, outputs)
             if sampler is not None and status == stepping.RUNNING and sampler.due(float(s.clock[0])):
                 sampler.sample(float(s.clock[0]), s.y)
                 rhs_kernel(float(s.clock[0]), s.y, model_ref, state_ref, s.f, CONVOLVE_DIRECTLY)   # the new loads
@@ -164,6 +182,36 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
         except SimulationError as error:
             raise stopped_results(finish, int(s.counters[3]), error, "failed", t, error.body) from None
     return finish(len(outputs.times))
+
+
+def grid_windows(model, s) -> list[GridWindow]:
+    """The windows of the run state ``s`` on the grids of the loads synthesised in time
+    (``forces.excitation_grid``): the first-order excitation and the second-order drift and
+    sum-frequency loads, as the force registry packs them (``dynamics.registry``)."""
+    t_end, loads = grid_end(model.settings), model.second_order_loads
+    return [GridWindow(part, t_end, state) for part, state in ((model.excitation, s.forces.excitation),
+                                                               (loads.drift, s.forces.drift),
+                                                               (loads.sum_frequency, s.forces.sum_frequency))]
+
+
+def _grid_stop(windows: list[GridWindow], t: float, stop: float, exact: bool, longest_step: float) -> tuple[float, bool]:
+    """The stop time [s] of the next call of ``stepping.advance`` from ``t`` [s] and whether its
+    last step ends exactly there, once the grids' windows are moved to start at ``t``.
+
+    ``stop`` and ``exact`` are the call planned (``exact``: its last step is cut to end at
+    ``stop``, which reads the grids up to ``stop``; else the last step may end up to
+    ``longest_step`` [s] past it). When the windows do not reach that far, the call stops at the
+    end of the windows less one step, without cutting a step (``exact`` False): every step of
+    it ends before ``stop`` as it would have in the call planned, the loop keeps its step size
+    between calls, so the steps and the results are the same."""
+    reach = min(grid.cover(t) for grid in windows)
+    if stop <= (reach if exact else reach - longest_step):
+        return stop, exact
+    earlier = reach - longest_step
+    if not earlier > t:
+        raise RuntimeError(f"the excitation's window ends at {reach} s, too close to t = {t} s for a step of "
+                           f"{longest_step} s (forces.excitation_grid.window_blocks)")
+    return earlier, False
 
 
 def window_rows(rows: int, longest_step: float, output_interval: float, stop_interval: float, n_out: int) -> int:
@@ -202,10 +250,8 @@ def _start(model, compiled, s, model_ref, state_ref, layout: StateLayout, tablea
     restart_far_field(compiled.radiation.convolution, s.memory)
     rhs_kernel(0.0, s.y, model_ref, state_ref, s.f, CONVOLVE_DIRECTLY)
     _raise_line_error(model, layout, s.y, s.forces.catenary.error, 0.0)
-    output_times = output_grid(settings)
-    n_out = len(output_times) if rows is None else int(rows)
-    if rows is not None:
-        output_times = np.ascontiguousarray(output_times[:n_out])
+    n_out = output_count(settings) if rows is None else int(rows)
+    output_times = output_window(settings, 0, n_out)
     outputs = stepping.Outputs(times=output_times, y=np.zeros((n_out, layout.size)),
                                forces=np.zeros((n_out, model.n_bodies, 6, N_SOURCES)),
                                tensions=np.zeros((n_out, model.springs.count)),

@@ -22,8 +22,9 @@ from ..errors import IntegrationError, RunInterrupted, SimulationError
 from ..control.sampled import HeldLoads, new_sampler
 from ..integrate import integrate
 from ..integrate.runge_kutta import IntegrationResult
-from .common import (Progress, add_control_results, integrator_options, output_grid, results_dataset, start_model,
-                     stopped_results, wave_record, worst_body)
+from ..model.plausibility import check_held_outputs
+from .common import (Progress, WaveRecord, add_control_results, integrator_options, output_grid, results_dataset,
+                     start_model, stopped_results, worst_body)
 from .status import message
 
 
@@ -50,8 +51,10 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     in memory. With a stream the records (states, force breakdowns, tensions) are kept in a
     window of ``stream.rows`` outputs or more, of which all but the outputs of the last step
     or two are handed to the stream when it is full (so an event at the end of a step is in the
-    log before the outputs before it are written). The integrator
-    (``flotilla.integrate.integrate``) still holds every output state.
+    log before the outputs before it are written), and the integrator
+    (``flotilla.integrate.integrate``) keeps no output (``keep_outputs``): what still grows with
+    the duration is the output grid (8 bytes an output) and, with sampled controllers, their
+    records (``control.sampled``).
     Returns the results dataset (opened from the final file with a stream).
     """
     model = start_model(model)
@@ -69,7 +72,8 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
     longest_step = options.fixed_step if options.fixed_step is not None else options.max_step
     kept = int(np.ceil(longest_step / settings.output_interval)) + 2    # outputs of the last step or two
     rows = n_out if stream is None else int(min(n_out, max(stream.rows, 2 * kept)))
-    incident = wave_record(model.waves, settings) if stream is not None else None
+    check_held_outputs(model, None if stream is None else rows)    # a run holding every output must fit in memory
+    incident = WaveRecord(model.waves, settings) if stream is not None else None
 
     forces = np.zeros((rows, model.n_bodies, 6, N_SOURCES))
     tensions = np.zeros((rows, model.springs.count))
@@ -146,11 +150,11 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
 
     try:
         if sampler is None:
-            result = integrate(equations, (0.0, duration), y0, output_times, options,
-                               on_step=on_step, project=project, on_output=on_output, events=events)
+            result = integrate(equations, (0.0, duration), y0, output_times, options, on_step=on_step,
+                               project=project, on_output=on_output, events=events, keep_outputs=stream is None)
         else:
             result = _sampled(equations, sampler, duration, y0, output_times, options, on_step, project, on_output,
-                              events)
+                              events, keep_outputs=stream is None)
     except IntegrationError as exc:
         y_bad = getattr(exc, "state", None)
         body = worst_body(model, y_bad) if y_bad is not None else None
@@ -170,10 +174,12 @@ def run(model, *, progress: Callable[[Progress], None] | None = None, stream=Non
                              "integration_wall_time_s": float(result.wall_time - state["writing"])})
 
 
-def _sampled(equations, sampler, duration, y0, output_times, options, on_step, project, on_output, events):
+def _sampled(equations, sampler, duration, y0, output_times, options, on_step, project, on_output, events,
+             keep_outputs: bool = True):
     """``integrate`` segment by segment between the sample times of the controllers
     (``control.sampled``): each segment ends exactly at a sample, where the controllers set the
-    loads held over the next one. Returns one ``IntegrationResult`` over the whole run."""
+    loads held over the next one. Returns one ``IntegrationResult`` over the whole run (its
+    outputs empty without ``keep_outputs``)."""
     t, y = 0.0, np.array(y0, dtype=float)
     outputs, n_steps, n_rejected, n_rhs, wall = [], 0, 0, 0, 0.0
     last = {}
@@ -193,7 +199,7 @@ def _sampled(equations, sampler, duration, y0, output_times, options, on_step, p
         after = output_times >= t if t == 0.0 else output_times > t
         inside = np.minimum(output_times[after & (output_times <= stop + 1e-9 * max(1.0, stop))], stop)
         result = integrate(equations, (t, stop), y, inside, options, on_step=keep_last, project=project,
-                           on_output=on_output, events=events)
+                           on_output=on_output, events=events, keep_outputs=keep_outputs)
         outputs.append(result.y)
         n_steps, n_rejected, n_rhs = n_steps + result.n_steps, n_rejected + result.n_rejected, n_rhs + result.n_rhs
         wall += result.wall_time

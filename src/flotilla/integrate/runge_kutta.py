@@ -291,6 +291,7 @@ def integrate(
     project: Callable[[np.ndarray], np.ndarray] | None = None,
     on_output: Callable[[float, np.ndarray], None] | None = None,
     events=None,
+    keep_outputs: bool = True,
 ) -> IntegrationResult:
     """Integrate ``dy/dt = rhs(t, y)`` over ``t_span`` from ``y0``; the solution at
     ``output_times``.
@@ -331,6 +332,10 @@ def integrate(
         that changed the right-hand side; ``on_step`` gets the value before), and the outputs
         of the step up to the event come from the uncut step's interpolant. The next step
         starts at the event.
+    keep_outputs:
+        False: the outputs are only handed to ``on_output`` (which must copy what it keeps),
+        not kept: ``result.y`` is empty (0, n_y) and memory does not grow with the number of
+        outputs.
 
     Returns
     -------
@@ -356,13 +361,14 @@ def integrate(
     n_rhs = 1
 
     n_out = out_t.size
-    out_y = np.empty((n_out, n))
+    out_y = np.empty((n_out if keep_outputs else 0, n))
     i_out = int(np.searchsorted(out_t, t0, side="right"))
-    out_y[:i_out] = y
+    if keep_outputs:
+        out_y[:i_out] = y
     output_wall_time = 0.0
     if on_output is not None:
         for i in range(i_out):
-            on_output(float(out_t[i]), out_y[i])
+            on_output(float(out_t[i]), out_y[i] if keep_outputs else y.copy())
 
     adaptive = fixed is None
     if adaptive:
@@ -507,13 +513,14 @@ def integrate(
             theta = (out_t[i_out:j_out] - t) / h
             if not cut and modified:
                 delta = y_new - (y + np.dot(h * tableau.b_float, k[:s]))
-            evaluate_dense(y, h, k, beta, theta, out_y[i_out:j_out], delta)
+            rows = out_y[i_out:j_out] if keep_outputs else np.empty((j_out - i_out, n))
+            evaluate_dense(y, h, k, beta, theta, rows, delta)
             if out_t[j_out - 1] == t_new:
-                out_y[j_out - 1] = y_new
+                rows[-1] = y_new
             if on_output is not None:
                 started = time.perf_counter()
                 for i in range(i_out, j_out):
-                    on_output(float(out_t[i]), out_y[i])
+                    on_output(float(out_t[i]), rows[i - i_out])
                 output_wall_time += time.perf_counter() - started
             i_out = j_out
 

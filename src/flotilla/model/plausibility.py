@@ -49,7 +49,9 @@ an order of magnitude, as a mass in tonnes given as kilograms (the warning above
 
 OUTPUT_SIZE_WARNING = 1.0e9
 OUTPUT_SIZE_ERROR = 16.0e9
-"""Estimated size [bytes] of a run's outputs held in memory, warned about / refused."""
+"""Estimated size [bytes] of a run's outputs held in memory, warned about / refused: every
+output for a run that keeps them in memory, the window of outputs of a run whose results
+stream to a file (:func:`check_held_outputs`)."""
 
 
 def _geometry_size(body) -> tuple[float | None, np.ndarray | None]:
@@ -159,26 +161,36 @@ def output_bytes(n_outputs: int, n_bodies: int, n_sources: int, n_connections: i
     return 8 * int(n_outputs) * int(per_output)
 
 
-def check_output_size(case) -> None:
-    """Warn about / refuse a run whose outputs would not fit in memory, naming
-    ``simulation.output_interval``."""
+def check_held_outputs(model, rows: int | None) -> None:
+    """Warn about / refuse a run of ``model`` (a :class:`~flotilla.model.model.Model`) whose
+    outputs held in memory would not fit, naming ``simulation.output_interval``: every output
+    when ``rows`` is None (the results kept in memory, ``simulate`` without ``output``), else
+    the ``rows`` outputs of the window a streamed run holds (``flotilla run``, ``simulate(...,
+    output=path)``), whatever the duration. The engines call it before the run."""
     from ..dynamics.registry import N_SOURCES
-    sim = case.simulation
+    sim = model.settings
     n_outputs = int(math.floor(sim.duration / sim.output_interval + 1e-9)) + 1
-    kinds = [c.type for c in case.connections]
-    n_lines = kinds.count("catenary") + kinds.count("hawser")
-    if case.moordyn is not None and case.moordyn.lines is not None:
-        n_lines += len(case.moordyn.lines)
-    size = output_bytes(n_outputs, len(case.bodies), N_SOURCES, kinds.count("spring"), n_lines,
-                        len(case.joints), kinds.count("fender"))
-    what = (f"{n_outputs} outputs of {len(case.bodies)} bodies hold about {size / 1e9:.3g} GB in memory until the "
-            "run ends")
+    n_lines = model.catenaries.count + model.hawsers.count
+    if model.moordyn is not None:
+        n_lines += len(model.moordyn.line_names or ())
+    held = n_outputs if rows is None else min(n_outputs, int(rows))
+    size = output_bytes(held, model.n_bodies, N_SOURCES, model.springs.count, n_lines, model.joints.count,
+                        model.fenders.count, int(model.radiation.n_states))
+    if rows is None:
+        what = (f"{n_outputs} outputs of {model.n_bodies} bodies held in memory until the run ends take about "
+                f"{size / 1e9:.3g} GB")
+        advice = ("write them to a file while the run goes (simulate(model, output=path), as 'flotilla run' "
+                  "does), lengthen the interval or split the run")
+    else:
+        what = (f"the window of {held} outputs of {model.n_bodies} bodies a streamed run holds takes about "
+                f"{size / 1e9:.3g} GB")
+        advice = "lengthen the interval"
     if size > OUTPUT_SIZE_ERROR:
         raise CaseFileError("simulation.output_interval", f"{sim.output_interval} s: {what} (more than "
-                            f"{OUTPUT_SIZE_ERROR / 1e9:g} GB); lengthen the interval or split the run", show_value=False)
+                            f"{OUTPUT_SIZE_ERROR / 1e9:g} GB); {advice}", show_value=False)
     if size > OUTPUT_SIZE_WARNING:
         warnings.warn(f"simulation.output_interval: {sim.output_interval} s: {what} (more than "
-                      f"{OUTPUT_SIZE_WARNING / 1e9:g} GB)", PlausibilityWarning, stacklevel=3)
+                      f"{OUTPUT_SIZE_WARNING / 1e9:g} GB); {advice}", PlausibilityWarning, stacklevel=3)
 
 
 KERNEL_SAMPLES_LIMIT = 200_000
@@ -257,11 +269,11 @@ def check_database(db, file: str | None = None) -> None:
 
 
 def check_case(case, db, wet: list[int]) -> None:
-    """Every plausibility check of this module (:func:`check_database`, :func:`check_bodies`,
-    :func:`check_output_size`, :func:`check_kernel_samples`)."""
+    """The plausibility checks of this module made when a case is compiled (:func:`check_database`,
+    :func:`check_bodies`, :func:`check_kernel_samples`); the outputs' memory is checked when the
+    run starts, which knows whether they stream (:func:`check_held_outputs`)."""
     hydro = case.hydrodynamics
     check_database(db, next((getattr(hydro, key) for key in ("database", "wamit", "nemoh")
                              if hydro is not None and getattr(hydro, key, None) is not None), None))
     check_bodies(case, db, wet)
-    check_output_size(case)
     check_kernel_samples(case)
