@@ -10,7 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..constraints.joints import joint_motion, violation_norms
+from ..constraints.joint_kernels import joint_arrays, joint_motion_kernel, joint_terms, split_norms_kernel
+from ..constraints.joint_kernels import new_state as new_joint_state
 from ..conventions import euler_from_quaternion
 from ..dynamics.contacts import contact_outputs, events_table
 from ..dynamics.registry import FORCE_SOURCES
@@ -20,6 +21,7 @@ from ..forces.excitation_grid import GridSynthesis
 from ..integrate import IntegrationOptions
 from ..kinematics import StateLayout
 from ..radiation.convolution import MAX_STEP_SAMPLES
+from ..record_reference import RecordReference
 from ..results.dataset import build_dataset
 from ..statics.start import apply_start
 from ..waves.ramp import smooth_ramp
@@ -92,14 +94,8 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
     joints = model.joints
     if joint_forces is None:
         joint_forces = np.zeros((n_out, joints.count, 6))
-    joint_coordinate = np.zeros((n_out, joints.count))
-    joint_rate = np.zeros((n_out, joints.count))
+    joint_coordinate, joint_rate, violation = joint_records(joints, layout, y_out)
     if joints.count:
-        violation = np.zeros(2)
-        for k in range(n_out):
-            kinematics = layout.kinematics(y_out[k])
-            joint_coordinate[k], joint_rate[k] = joint_motion(joints, kinematics)
-            np.maximum(violation, violation_norms(joints, kinematics), out=violation)
         attributes = {**attributes, "joint_violation_max_m": float(violation[0]),
                       "joint_violation_max_rad": float(violation[1])}
     wall = attributes["integration_wall_time_s"]
@@ -136,6 +132,31 @@ def results_dataset(model, options: IntegrationOptions, y_out: np.ndarray, force
                          fender_deflection=contacts["fender_deflection"], events=events_table(model, event_log),
                          wind_speed=model.wind_loads.speed(output_times))
     return _with_cranes(dataset, model, output_times, y_out, layout, contacts["hawser_tension"])
+
+
+def joint_records(joints, layout: StateLayout, y_out: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The joints' free coordinates and their rates (n_out, n_joints) [rad or m, rad/s or m/s]
+    at the output states ``y_out`` (n_out, n_y), and the largest constraint violation over them
+    (2,) [m, rad], by the compiled joint kernels (``constraints.joint_kernels``, equal to the
+    numpy ``joint_motion`` and ``violation_norms`` to rounding) called output by output."""
+    n_out = y_out.shape[0]
+    coordinate, rate, violation = np.zeros((n_out, joints.count)), np.zeros((n_out, joints.count)), np.zeros(2)
+    if not joints.count:
+        return coordinate, rate, violation
+    arrays, work = RecordReference(joint_arrays(joints)), new_joint_state(joints)
+    rows = joints.n_rows
+    J, Q, phi, norms = np.zeros((rows, 6 * layout.n_bodies)), np.zeros(rows), np.zeros(rows), np.zeros(2)
+    value, speed = np.zeros(joints.count), np.zeros(joints.count)
+    for k in range(n_out):
+        kinematics = layout.kinematics(y_out[k])
+        position, rotation, velocity = (np.ascontiguousarray(a) for a in (kinematics.position, kinematics.rotation,
+                                                                          kinematics.velocity))
+        joint_terms(arrays, work, position, rotation, velocity, J, Q, phi)
+        split_norms_kernel(arrays, phi, norms)
+        np.maximum(violation, norms, out=violation)
+        joint_motion_kernel(arrays, work, position, rotation, velocity, value, speed)
+        coordinate[k], rate[k] = value, speed
+    return coordinate, rate, violation
 
 
 def _with_cranes(dataset: xr.Dataset, model, times: np.ndarray, y_out: np.ndarray, layout,
