@@ -1,6 +1,6 @@
 """Absurd magnitudes are named before the run (``flotilla.model.plausibility``): a centre of
 gravity outside its body, a radius of gyration absurd against the body's size, a mass orders of
-magnitude off rho V, outputs too large for memory."""
+magnitude off rho V, outputs held in memory too large for it."""
 
 from __future__ import annotations
 
@@ -117,21 +117,43 @@ def test_output_size_estimate_counts_every_record():
     assert plausibility.output_bytes(1, 1, 10, 3, 0, 0, 0) - one == 8 * 3
 
 
-def test_long_record_is_warned_and_a_huge_one_refused():
-    """32 bodies for 24 hours at 0.1 s: about 18 GB, refused; at 1 s: 1.8 GB, warned."""
+def _lasting(model, duration: float, output_interval: float):
+    import dataclasses
+    return dataclasses.replace(model, settings=dataclasses.replace(model.settings, duration=duration,
+                                                                   output_interval=output_interval))
+
+
+def test_outputs_held_in_memory_are_warned_about_and_refused_unless_they_stream():
+    """tc1 (one body, 103 numbers an output) for 29 days at 0.1 s: 25 million outputs, about 21 GB
+    held in memory, refused at the start of a run that keeps them, not when they stream (the
+    window of 1,000 outputs: 0.8 MB); at 1 s, 2.1 GB: warned."""
+    from flotilla.engines import compiled, reference
+    model = _compile(example_data("tc1"))
+    huge = _lasting(model, 2.5e6, 0.1)
+    message = r"^simulation\.output_interval: 0\.1 s: 25000001 outputs of 1 bodies held in memory .* GB .*output=path"
+    with pytest.raises(CaseFileError, match=message):
+        plausibility.check_held_outputs(huge, None)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PlausibilityWarning)
+        plausibility.check_held_outputs(huge, 1000)                 # a streamed run's window
+    with pytest.warns(PlausibilityWarning, match=r"simulation\.output_interval: 1\.0 s: 2500001 outputs"):
+        plausibility.check_held_outputs(_lasting(model, 2.5e6, 1.0), None)
+    with pytest.raises(CaseFileError, match=r"the window of 25000001 outputs of 1 bodies a streamed run holds"):
+        plausibility.check_held_outputs(huge, 10 ** 9)
+    for engine in (compiled, reference):                            # before the run, without a stream
+        with pytest.raises(CaseFileError, match=message):
+            engine.run(huge)
+
+
+def test_compiling_a_long_record_warns_of_nothing():
+    """The compiler does not know whether the outputs will stream: 24 hours at 0.1 s compile
+    without a warning (the run checks, above)."""
     data = example_data("tc1")
-    body = data["bodies"][0]
-    data["bodies"] = [dict(body, name=f"module{k}", center_of_gravity=[100.0 * k, 0.0, 2.87]) for k in range(32)]
-    data["connections"] = []
-    data["hydrodynamics"]["interaction"] = False
     data["simulation"].update(duration=86400.0, output_interval=0.1, ramp_duration=0.0)
     from flotilla.case.load import validate_case_data
-    case = validate_case_data(data)
-    with pytest.raises(CaseFileError, match=r"^simulation\.output_interval: 0\.1 s: 864001 outputs of 32 bodies .* GB"):
-        plausibility.check_output_size(case)
-    data["simulation"]["output_interval"] = 1.0
-    with pytest.warns(PlausibilityWarning, match=r"simulation\.output_interval: 1\.0 s: 86401 outputs"):
-        plausibility.check_output_size(validate_case_data(data))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PlausibilityWarning)
+        plausibility.check_case(validate_case_data(data), None, [])
 
 
 @pytest.mark.parametrize("key, value, field", [("kernel_time_step", 1e-7, "hydrodynamics.kernel_time_step"),

@@ -466,7 +466,7 @@ class GridSynthesis:
     def __init__(self, omega, amplitudes, t_end: float, time_step: float | None = None, *,
                  tolerance: float = 1e-6, samples: bool = False):
         w = np.array(omega, dtype=float, ndmin=1)
-        x_amp = np.array(amplitudes, dtype=complex)
+        x_amp = np.asarray(amplitudes, dtype=complex)            # read only: no copy
         if w.ndim != 1:
             raise ValueError("omega must be one-dimensional")
         if x_amp.ndim != 2 or x_amp.shape[0] != w.size:
@@ -498,7 +498,9 @@ class GridSynthesis:
                                (w_max * dt) ** 4 / 384.0)
 
         # G' is G with amplitudes -i w X; negative frequencies fold onto |w| with conj amplitudes.
-        both = np.concatenate([x_amp, -1j * w[:, None] * x_amp], axis=1)
+        both = np.empty((n_c, 2 * n), dtype=complex)
+        both[:, :n] = x_amp
+        np.multiply(-1j * w[:, None], x_amp, out=both[:, n:])
         negative = w < 0.0
         if np.any(negative):
             both[negative] = np.conj(both[negative])
@@ -576,10 +578,13 @@ class GridSynthesis:
         order = np.argsort(folded, kind="stable")
         bins, starts = np.unique(folded[order], return_index=True)
         u = e / eps if eps > 0.0 else np.zeros_like(e)
-        # Layout (columns, components): the bin sums run along contiguous rows.
+        # Layout (columns, components): the bin sums run along contiguous rows. The amplitudes
+        # conjugated below M/2, weighted, in the bins' order (one copy of a: the largest array)
         q = np.where(upper, -1j * u, 1j * u)[order][None, :]
-        a_fold = np.ascontiguousarray((np.where(upper[:, None], a, np.conj(a))
-                                       * weight[:, None])[order].T)          # (m, n_c)
+        a_fold = np.ascontiguousarray(a.T[:, order])          # (2n, n_c)
+        lower = ~upper[order]
+        a_fold[:, lower] = np.conj(a_fold[:, lower])
+        a_fold *= weight[order][None, :]
         e_fold = np.where(upper, e, -e)[order][None, :]     # conj(exp(-i e t_c)) = exp(+i e t_c)
         block = max(1, min(a.shape[1], _WORK_ELEMENTS // fft_len))
         return {"bins": bins, "starts": starts, "q": q, "a_fold": a_fold, "e_fold": e_fold, "block": block,
@@ -590,11 +595,12 @@ class GridSynthesis:
         segment from ``j0`` by the Taylor-FFT method (module doc)."""
         if self._plan is None:
             self._plan = self._taylor_plan()
+            self._both = None                      # folded into the plan
         plan = self._plan
         bins, starts, q, a_fold, e_fold, block, spectrum = plan["bins"], plan["starts"], plan["q"], \
             plan["a_fold"], plan["e_fold"], plan["block"], plan["spectrum"]
         fft_len, seg_len, eps, dt, n_terms = self._fft_len, self.block_rows, self._eps, self.time_step, self.n_terms
-        n_cols = self._both.shape[1]
+        n_cols = 2 * self.n_dofs
         count = rows.stop - rows.start
         j_c = j0 + seg_len // 2
         local = np.arange(j0, j0 + count)
