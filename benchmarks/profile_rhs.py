@@ -36,7 +36,7 @@ from flotilla.kinematics import StateLayout  # noqa: E402
 from flotilla.examples import EXAMPLES_DIRECTORY  # noqa: E402
 from flotilla.forces.current_and_wind import accumulate_flow_load  # noqa: E402
 from flotilla.forces.damping import accumulate_damping  # noqa: E402
-from flotilla.forces.excitation_grid import evaluate_grid  # noqa: E402
+from flotilla.forces.excitation_grid import evaluate_window  # noqa: E402
 from flotilla.forces.hydrostatic import accumulate_hydrostatic  # noqa: E402
 from flotilla.forces.springs import accumulate_springs  # noqa: E402
 from flotilla.model.compile import compile_case  # noqa: E402
@@ -85,10 +85,11 @@ def _loop_sources(calls, m, s, position, rotation, velocity, forces):
 
 
 @njit
-def _loop_excitation(calls, m, out):
-    ex = m.forces.excitation
+def _loop_excitation(calls, m, s, out):
+    ex, window = m.forces.excitation, s.forces.excitation
     for i in range(calls):
-        evaluate_grid(ex.values, ex.derivatives, ex.time_step, 1000.0 + 1e-4 * i, out)
+        evaluate_window(window.values, window.derivatives, window.first[0], ex.n_intervals, ex.time_step,
+                        1000.0 + 1e-4 * i, out)
 
 
 @njit
@@ -220,7 +221,7 @@ def main() -> None:
     total = timed("rhs_kernel (whole)", calls, _loop_rhs, y, m, state, dy)
     timed("  _kinematics", calls, _loop_kinematics, y, m, position, rotation, velocity)
     timed("  _sources (all but state space)", calls, _loop_sources, m, state, position, rotation, velocity, forces)
-    timed("    evaluate_grid (excitation)", calls, _loop_excitation, m, np.empty(n))
+    timed("    evaluate_window (excitation)", calls, _loop_excitation, m, state, np.empty(n))
     timed("    accumulate_hydrostatic", calls, _loop_hydrostatic, m, state, position, rotation, velocity,
           forces[:, :, HYDROSTATIC].copy())
     timed("    accumulate_springs", calls, _loop_springs, m, state, position, rotation, velocity, np.zeros((b, 6)))

@@ -20,7 +20,6 @@ Reference: the same kernel compiled with reference counting; tolerance 0."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from numba import njit
 
 from flotilla.constraints import joint_kernels
@@ -106,7 +105,8 @@ def test_joints_springs_and_point_loads():
                                        local_a=np.array([[20.0, 5.0, 1.0], [-20.0, 3.0, 0.5], [0.0, -20.0, 2.0]]),
                                        body_b=np.array([-1, 0, 1]),
                                        local_b=np.array([[200.0, 50.0, 0.0], [20.0, -5.0, 1.0], [10.0, 5.0, 0.0]]),
-                                       stiffness=np.array([1e5, 2e6, 3e4]), relaxation_length=np.array([150.0, 30.0, 40.0]),
+                                       stiffness=np.array([1e5, 2e6, 3e4]),
+                                       relaxation_length=np.array([150.0, 30.0, 40.0]),
                                        tension_only=np.array([True, False, True]))
 
     def spring_forces(rng):
@@ -180,8 +180,8 @@ def test_mass_matrix_and_dense_solves():
         J = np.where(rng.uniform(size=(rows, n)) < 0.4, rng.normal(size=(rows, n)), 0.0)
         J[np.arange(rows), np.arange(rows)] = 1.0
         return [lu, bounds, J, rng.normal(size=n + rows), np.zeros((n, rows)), np.zeros((rows, rows)),
-                np.zeros((2, rows), dtype=np.int64), np.zeros((rows, n), dtype=np.int64), np.zeros(rows, dtype=np.int64),
-                np.zeros(n + rows)]
+                np.zeros((2, rows), dtype=np.int64), np.zeros((rows, n), dtype=np.int64),
+                np.zeros(rows, dtype=np.int64), np.zeros(n + rows)]
 
     def pivoted(rng):
         return [rng.normal(size=(n, n)), rng.normal(size=n)]

@@ -194,7 +194,8 @@ def grid_windows(model, s) -> list[GridWindow]:
                                                                (loads.sum_frequency, s.forces.sum_frequency))]
 
 
-def _grid_stop(windows: list[GridWindow], t: float, stop: float, exact: bool, longest_step: float) -> tuple[float, bool]:
+def _grid_stop(windows: list[GridWindow], t: float, stop: float, exact: bool,
+               longest_step: float) -> tuple[float, bool]:
     """The stop time [s] of the next call of ``stepping.advance`` from ``t`` [s] and whether its
     last step ends exactly there, once the grids' windows are moved to start at ``t``.
 
