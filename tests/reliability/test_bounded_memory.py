@@ -140,29 +140,94 @@ def test_the_compiled_records_do_not_grow_with_the_duration(jonswap_model):
     assert sizes[THREE_HOURS] == sizes[10 * 86400.0]
 
 
-def test_a_compiled_run_with_a_sliding_window_equals_one_with_the_whole_grid(jonswap_model, monkeypatch):
-    # 2,500 s: about 45,000 grid rows, three segments of 16,384; the default window holds two,
-    # the other run's the whole grid
-    from flotilla.engines import compiled as engine
-    settings = dataclasses.replace(jonswap_model.settings, duration=2500.0)
-    model = dataclasses.replace(jonswap_model, settings=settings)
-    moves = []
-    cover = eg.GridWindow.cover
+def _small_blocks(monkeypatch, rows: int) -> None:
+    """Grids of the Taylor-FFT method in segments of ``rows`` rows (both runs compared alike)."""
+    monkeypatch.setattr(eg, "SEGMENT_FFT_LENGTH", rows)
+    monkeypatch.setattr(eg, "DIRECT_MAX_COMPONENTS", 0)
+    monkeypatch.setattr(eg, "DIRECT_LIMIT", 0)
 
-    def counted(self, t):
+
+def _sliding_and_whole(model, monkeypatch):
+    """The compiled run of ``model`` with the default windows, then with windows holding the
+    whole grids (``window_blocks`` patched); how often the windows moved in each, and how many
+    calls of the stepping loop stopped early at a window's end (exact stops planned among them)."""
+    from flotilla.engines import compiled as engine
+    counts = {"moves": 0, "early": 0, "early_exact": 0}
+    cover, grid_stop = eg.GridWindow.cover, engine._grid_stop
+
+    def counted_cover(self, t):
         before = int(self.state.first[0])
         reach = cover(self, t)
-        if int(self.state.first[0]) != before:
-            moves.append(t)
+        counts["moves"] += int(self.state.first[0]) != before
         return reach
 
-    monkeypatch.setattr(eg.GridWindow, "cover", counted)
+    def counted_stop(windows, t, stop, exact, longest_step):
+        chosen = grid_stop(windows, t, stop, exact, longest_step)
+        if chosen[0] < stop:
+            counts["early"] += 1
+            counts["early_exact"] += bool(exact)
+        return chosen
+
+    monkeypatch.setattr(eg.GridWindow, "cover", counted_cover)
+    monkeypatch.setattr(engine, "_grid_stop", counted_stop)
     sliding = engine.run(model)
-    assert len(moves) >= 1
+    moved = dict(counts)
     monkeypatch.setattr(eg, "window_blocks", lambda synthesis, longest_step: synthesis.n_blocks + 1)
-    moves.clear()
+    counts.update(moves=0, early=0, early_exact=0)
     whole = engine.run(model)
-    assert not moves
+    assert counts == {"moves": 0, "early": 0, "early_exact": 0}
+    return sliding, whole, moved
+
+
+def test_a_compiled_run_whose_window_moves_equals_one_with_the_whole_grid(jonswap_model, monkeypatch):
+    # 600 s in segments of 64 rows (3.6 s): the window of 2 segments moves about 160 times, and
+    # the loop's calls (progress chunks of 30 s planned) stop early at its end
+    from flotilla.engines import compiled as engine
+    _small_blocks(monkeypatch, 64)
+    monkeypatch.setattr(engine, "CHUNKS", 20)
+    model = dataclasses.replace(jonswap_model, settings=dataclasses.replace(jonswap_model.settings, duration=600.0))
+    sliding, whole, moved = _sliding_and_whole(model, monkeypatch)
+    assert moved["moves"] >= 100 and moved["early"] >= 10
     for name in ("motion", "velocity", "force", "wave_elevation"):
         np.testing.assert_array_equal(sliding[name].values, whole[name].values, err_msg=name)
     assert sliding.attrs["integrator_steps"] == whole.attrs["integrator_steps"]
+
+
+def test_a_sampled_run_whose_window_moves_equals_one_with_the_whole_grid(monkeypatch):
+    # cuboid_dp (every call of the loop ends exactly at a sample of the DP controller, here every
+    # 1 s) for 200 s at 0.05 s outputs (steps up to 0.2 s) in segments of 8 rows (0.45 s): the
+    # window of 3 segments moves at about every grid block and, when a sample is past its end,
+    # the call stops at its end without cutting a step
+    from flotilla.model.compile import compile_case
+    from support.examples_data import example_data, loaded, quick
+    _small_blocks(monkeypatch, 8)
+    data = quick(example_data("cuboid_dp"), duration=200.0)
+    data["simulation"].update(ramp_duration=20.0, output_interval=0.05)
+    data["dynamic_positioning"][0]["control_interval"] = 1.0
+    model = compile_case(loaded("cuboid_dp", data), progress=False)
+    sliding, whole, moved = _sliding_and_whole(model, monkeypatch)
+    assert moved["moves"] >= 100 and moved["early_exact"] >= 10
+    for name in ("motion", "velocity", "force", "thrust"):
+        np.testing.assert_array_equal(sliding[name].values, whole[name].values, err_msg=name)
+    assert sliding.attrs["integrator_steps"] == whole.attrs["integrator_steps"]
+
+
+def test_the_reference_integrator_keeps_no_output_when_the_run_streams(tmp_path, monkeypatch):
+    from flotilla.engines import reference
+    from flotilla.model.compile import compile_case
+    from flotilla.results.stream import ResultsStream
+    from support.examples_data import example_data, loaded, quick
+    model = compile_case(loaded("tc1", quick(example_data("tc1"), duration=6.0)), progress=False)
+    kept = []
+    integrate = reference.integrate
+
+    def recorded(*args, **kwargs):
+        result = integrate(*args, **kwargs)
+        kept.append(result.y.shape[0])
+        return result
+
+    monkeypatch.setattr(reference, "integrate", recorded)
+    streamed = reference.run(model, stream=ResultsStream(tmp_path / "out.nc", rows=5))
+    in_memory = reference.run(model)
+    assert kept == [0, in_memory.sizes["time"]]
+    np.testing.assert_array_equal(streamed["motion"].values, in_memory["motion"].values)
