@@ -109,9 +109,11 @@ loop's work arrays (None-free: empty when no loop runs)."""
 def pack_model(model, *, kernel_threshold: float = 1e-3, convolution_block: int | None = None) -> CompiledModel:
     """The :data:`CompiledModel` of ``model`` (a :class:`~flotilla.model.model.Model`).
 
-    The excitation is synthesised once on a uniform grid (``forces.excitation_grid``) covering
-    the duration; convolution kernels keep the entries above ``kernel_threshold`` (relative to
-    ``sqrt(peak_kk peak_jj)``; 0 keeps every non-zero entry).
+    The excitation is interpolated on a uniform grid covering the duration
+    (``forces.excitation_grid``), held a window at a time in the run state (:func:`new_run_state`
+    synthesises its first blocks, the engine the next ones); convolution kernels keep the entries
+    above ``kernel_threshold`` (relative to ``sqrt(peak_kk peak_jj)``; 0 keeps every non-zero
+    entry).
     """
     radiation = model.radiation
     conv = convolution_arrays(radiation.convolution_kernel, radiation.time_step, threshold=kernel_threshold,
