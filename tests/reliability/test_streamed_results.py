@@ -156,9 +156,10 @@ def test_streamed_memory_does_not_grow_with_the_duration(tmp_path):
     """The peak memory traced during a run (tracemalloc: numpy's arrays) of tc1 for 300 and
     2,500 outputs, per added output. Held in memory, the run keeps the states (13 floats), the
     force breakdown (6 x 11) and the assembled results of every output; streamed in chunks
-    (here of 100 outputs) it keeps what grows with the duration whatever the outputs: the
-    excitation's time grid of the model (``dynamics.compiled.pack_model``), the output grid and
-    the incident wave record (about 150 bytes per output for one body, more with more bodies)."""
+    (here of 100 outputs) it keeps what grows with so short a duration whatever the outputs: the
+    excitation's time grid (a window of two blocks of it, ``forces.excitation_grid.GridWindow``,
+    here the whole grid), the output grid and the incident wave record (about 150 bytes per output
+    for one body; tests/reliability/test_bounded_memory.py: none of them grows past its blocks)."""
     short, long = (_model("tc1", duration, interval=0.1) for duration in (30.0, 250.0))
     _peak_bytes(short, None), _peak_bytes(short, tmp_path / "warm.nc")       # one-time imports and caches
     added = long.settings.duration / 0.1 - short.settings.duration / 0.1
