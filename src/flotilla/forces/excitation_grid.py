@@ -11,6 +11,12 @@ are computed once on the grid ``t_j = j dt`` (``j = 0..N``, ``N dt >= t_end``) b
 (:meth:`ExcitationGrid.evaluate`, and :func:`evaluate_grid` for compiled loops). The caller
 applies the start-up ramp: ``F(t) = smooth_ramp(t, T) G(t)``.
 
+The compiled engine never holds the whole grid: :class:`GridSynthesis` computes it block by
+block (the segments or chunks below, each from the parameters of the whole grid, so the same
+numbers bit for bit), and the run state holds a window of a few blocks (:func:`new_state`,
+:data:`ExcitationState`), read by :func:`evaluate_window` and moved forward by the engine
+between calls of the stepping loop (:class:`GridWindow`): memory independent of the duration.
+
 Method of :func:`synthesise` (frequencies arbitrary, e.g. one random frequency per bin of an
 irregular sea). The record is cut into segments of ``M`` points (``M = 16384``; one segment of
 ``M >= N`` points, a fast FFT length, for shorter records), each with its own expansion centre
