@@ -51,7 +51,7 @@ def measure_one(duration: float, output_interval: float, folder: Path) -> dict:
     result = subprocess.run([sys.executable, "-W", "ignore", "-m", "flotilla.cli", "run", str(path), "-o", str(output),
                              "-q"], capture_output=True, text=True)
     wall = time.perf_counter() - started
-    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0       # MiB (ru_maxrss: KiB)
     if result.returncode:
         return {"duration": duration, "error": (result.stderr.strip().splitlines() or ["?"])[-1]}
     import netCDF4
@@ -87,7 +87,7 @@ def run_in_subprocess(duration: float, output_interval: float, folder: Path) -> 
 
 
 def table(rows: list[dict]) -> str:
-    lines = ["| duration [h] | outputs | peak memory [MB] | held in memory if not streamed [GB] | results file [MB] | "
+    lines = ["| duration [h] | outputs | peak memory [MiB] | held in memory if not streamed [GB] | results file [MB] | "
              "loop real-time factor | command real-time factor | command wall [s] | start-up [s] | steps |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
