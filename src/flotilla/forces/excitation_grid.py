@@ -503,24 +503,20 @@ class GridSynthesis:
                                "interpolation error up to %.2g of an amplitude", dt, w_max,
                                (w_max * dt) ** 4 / 384.0)
 
-        # G' is G with amplitudes -i w X; negative frequencies fold onto |w| with conj amplitudes.
-        both = np.empty((n_c, 2 * n), dtype=complex)
-        both[:, :n] = x_amp
-        np.multiply(-1j * w[:, None], x_amp, out=both[:, n:])
-        negative = w < 0.0
-        if np.any(negative):
-            both[negative] = np.conj(both[negative])
+        # G' is G with amplitudes -i w X; negative frequencies fold onto |w| with conj amplitudes
+        # (:meth:`_amplitudes`, made when needed: no copy of the amplitudes is held before)
+        self._x, self._signed = x_amp, w
         w = np.abs(w)
 
         self.time_step, self.n_intervals, self.n_points, self.n_dofs, self.t_end = dt, n_int, n_int + 1, n, t_end
-        self._w, self._both, self._tolerance = w, both, tolerance
+        self._w, self._both, self._tolerance = w, None, tolerance
         self._plan = None
         self.n_terms = 0
-        if n_c == 0 or not np.any(both):
+        if n_c == 0 or not np.any(x_amp):
             self.method, self.block_rows = "zeros", self.n_points
         elif n_c <= DIRECT_MAX_COMPONENTS or n_c * self.n_points <= DIRECT_LIMIT:
             self.method = "direct"
-            self.block_rows = max(1, min(self.n_points, _WORK_ELEMENTS // n_c, _WORK_ELEMENTS // both.shape[1]))
+            self.block_rows = max(1, min(self.n_points, _WORK_ELEMENTS // n_c, _WORK_ELEMENTS // (2 * n)))
         else:
             self.method = "taylor"
             if self.n_points <= SEGMENT_FFT_LENGTH:          # one segment; M >= N keeps |e s| <= pi / 2
@@ -561,9 +557,26 @@ class GridSynthesis:
                 self._taylor_block(j0, values, derivatives, rows)
         return end - j_start
 
+    def _amplitudes(self, components=slice(None), columns=slice(None)) -> np.ndarray:
+        """The amplitudes ``a`` of ``[G | G']`` (rows ``components`` of the n_c, ``columns`` of the
+        2n): ``X`` and ``-i w X``, conjugated for a negative frequency."""
+        n = self.n_dofs
+        wanted = np.arange(2 * n)[columns]
+        x, signed = self._x[components], self._signed[components]
+        a = np.empty((x.shape[0], wanted.size), dtype=complex)
+        values, rates = wanted < n, wanted >= n
+        a[:, values] = x[:, wanted[values]]
+        a[:, rates] = (-1j * signed[:, None]) * x[:, wanted[rates] - n]
+        negative = signed < 0.0
+        if np.any(negative):
+            a[negative] = np.conj(a[negative])
+        return a
+
     def _direct_block(self, j0: int, values: np.ndarray, derivatives: np.ndarray, rows: slice) -> None:
         """``[values | derivatives][rows] = Re(sum_k a_k exp(-i w_k j dt))``, ``j = j0 ..``, by
         one product with the table of the block's phases (computed once)."""
+        if self._both is None:
+            self._both = self._amplitudes()
         w, a, dt = self._w, self._both, self.time_step
         if self._plan is None:
             self._plan = np.exp(-1j * np.multiply.outer(np.arange(self.block_rows) * dt, w))   # (chunk, n_c)
@@ -574,7 +587,7 @@ class GridSynthesis:
 
     def _taylor_plan(self) -> dict:
         """The amplitudes folded onto the FFT bins and the work arrays of the Taylor-FFT method."""
-        fft_len, m, e, eps, a = self._fft_len, self._m, self._e, self._eps, self._both
+        fft_len, m, e, eps = self._fft_len, self._m, self._e, self._eps
         # Re(d exp(-2 pi i m j / M)) as irfft with norm "forward" (Y_0 + 2 Re sum Y_m e^{+2 pi i m j
         # / M} [+ Nyquist]): a bin m <= M/2 takes conj(d), a bin m > M/2 takes d at M - m; weight
         # 1/2 for interior bins, 1 for 0 and M/2. With d_p = b (-i u)^p: conj(d_p) = conj(b) (i u)^p.
@@ -587,12 +600,16 @@ class GridSynthesis:
         # Layout (columns, components): the bin sums run along contiguous rows. The amplitudes
         # conjugated below M/2, weighted, in the bins' order (one copy of a: the largest array)
         q = np.where(upper, -1j * u, 1j * u)[order][None, :]
-        a_fold = np.ascontiguousarray(a.T[:, order])          # (2n, n_c)
-        lower = ~upper[order]
-        a_fold[:, lower] = np.conj(a_fold[:, lower])
-        a_fold *= weight[order][None, :]
+        n_cols, lower, weights = 2 * self.n_dofs, ~upper[order], weight[order][:, None]
+        a_fold = np.empty((n_cols, order.size), dtype=complex)              # (2n, n_c)
+        step = max(1, _WORK_ELEMENTS // max(order.size, 1))                 # columns at a time: 32 MiB
+        for c0 in range(0, n_cols, step):
+            part = self._amplitudes(order, slice(c0, c0 + step))
+            part[lower] = np.conj(part[lower])
+            part *= weights
+            a_fold[c0:c0 + step] = part.T
         e_fold = np.where(upper, e, -e)[order][None, :]     # conj(exp(-i e t_c)) = exp(+i e t_c)
-        block = max(1, min(a.shape[1], _WORK_ELEMENTS // fft_len))
+        block = max(1, min(n_cols, _WORK_ELEMENTS // fft_len))
         return {"bins": bins, "starts": starts, "q": q, "a_fold": a_fold, "e_fold": e_fold, "block": block,
                 "spectrum": np.zeros((block, fft_len // 2 + 1), dtype=complex)}
 
@@ -601,7 +618,6 @@ class GridSynthesis:
         segment from ``j0`` by the Taylor-FFT method (module doc)."""
         if self._plan is None:
             self._plan = self._taylor_plan()
-            self._both = None                      # folded into the plan
         plan = self._plan
         bins, starts, q, a_fold, e_fold, block, spectrum = plan["bins"], plan["starts"], plan["q"], \
             plan["a_fold"], plan["e_fold"], plan["block"], plan["spectrum"]
