@@ -76,6 +76,12 @@ class RunInterrupted(KeyboardInterrupt):
         super().__init__(f"run interrupted at t = {time:.6g} s")
 
 
+class KernelsReady(FlotillaError):
+    """Raised by ``flotilla run``'s progress callback in a reference run made while the compiled
+    kernels compile in the background (``engines.first_run``): they are ready, and the run starts
+    again on the compiled engine. Not an error: the command line catches it."""
+
+
 class IntegrationError(FlotillaError):
     """The integrator could not proceed (step size below the minimum, non-finite state)."""
 

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from ..errors import KernelsReady
 from . import choose
 from .common import Progress
 
@@ -47,11 +48,6 @@ CHECK_INTERVAL = 0.5
 
 LOG_NAME = "flotilla-background-compile.log"
 """The background compile's output, in the temporary folder."""
-
-
-class KernelsReady(Exception):
-    """Raised from the reference run's progress callback: the compiled kernels are ready and the
-    run restarts on the compiled engine."""
 
 
 def wanted(model, engine: str = "auto") -> bool:
