@@ -147,7 +147,7 @@ def counting_compiles(callback: Callable[[int], None]) -> Iterator[None]:
         yield
 
 
-COLD_COMPILE_FUNCTIONS = 270
+COLD_COMPILE_FUNCTIONS = 277
 """About how many functions a cold compile of the compiled engine compiles (numba's compile
 events of ``flotilla compile`` on an empty cache; ``benchmarks/results.md``): the scale of the
 progress shown meanwhile. Approximate: the progress stops short of 100 % if more."""

@@ -121,9 +121,13 @@ def test_numbas_cache_index_says_whether_the_kernels_are_compiled(case_file, tmp
 
 
 def test_the_compile_shows_its_progress(capsys):
+    from flotilla.jit import COLD_COMPILE_FUNCTIONS
+    half = COLD_COMPILE_FUNCTIONS // 2
     bar = _ProgressBar(100.0, enabled=True)
-    bar(Progress(0.0, 100.0, 0.0, stage="compiling", compiled_functions=135))
-    assert "compiling kernels, once per installation: 50 % (135 functions)" in bar.bar.desc
+    bar(Progress(0.0, 100.0, 0.0, stage="compiling", compiled_functions=half))
+    share = round(100 * half / COLD_COMPILE_FUNCTIONS)
+    assert 48 <= share <= 50
+    assert f"compiling kernels, once per installation: {share} % ({half} functions)" in bar.bar.desc
     bar(Progress(0.0, 100.0, 0.0, stage="compiling", compiled_functions=10_000))
     assert ": 99 %" in bar.bar.desc                     # more than expected: never 100 % before the end
     bar(Progress(1.0, 100.0, 0.1))
