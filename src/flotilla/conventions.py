@@ -114,6 +114,22 @@ def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
     return S
 
 
+@njit(cache=True)
+def quaternion_matrix(q, out):
+    """Rotation matrix of the unit quaternion q (w, x, y, z) into out (3, 3), compiled (the
+    compiled kernels' :func:`quaternion_to_matrix`)."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    out[0, 0] = 1 - 2 * (y * y + z * z)
+    out[0, 1] = 2 * (x * y - w * z)
+    out[0, 2] = 2 * (x * z + w * y)
+    out[1, 0] = 2 * (x * y + w * z)
+    out[1, 1] = 1 - 2 * (x * x + z * z)
+    out[1, 2] = 2 * (y * z - w * x)
+    out[2, 0] = 2 * (x * z - w * y)
+    out[2, 1] = 2 * (y * z + w * x)
+    out[2, 2] = 1 - 2 * (x * x + y * y)
+
+
 def quaternion_from_matrix(S: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix (Shepperd's method)."""
     S = np.asarray(S, dtype=float)

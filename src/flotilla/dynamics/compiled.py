@@ -32,6 +32,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from ..conventions import quaternion_matrix
 from ..jit import inner_kernel
 from ..constraints.joint_kernels import JointState, joint_reactions, joint_terms, rotate_quaternion, split_norms_kernel
 from .contacts import new_event_state
@@ -188,21 +189,6 @@ def history_capacity(model, max_step: float, compiled: CompiledModel) -> int:
     """Rows of the radiation ring buffer for a step limit ``max_step`` [s]
     (``radiation.convolution.history_rows``)."""
     return history_rows(compiled.radiation.convolution, model.radiation.convolution_kernel.shape[0], max_step)
-
-
-@njit(cache=True)
-def quaternion_matrix(q, out):
-    """Rotation matrix of the unit quaternion q (w, x, y, z) into out (3, 3)."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    out[0, 0] = 1 - 2 * (y * y + z * z)
-    out[0, 1] = 2 * (x * y - w * z)
-    out[0, 2] = 2 * (x * z + w * y)
-    out[1, 0] = 2 * (x * y + w * z)
-    out[1, 1] = 1 - 2 * (x * x + z * z)
-    out[1, 2] = 2 * (y * z - w * x)
-    out[2, 0] = 2 * (x * z - w * y)
-    out[2, 1] = 2 * (y * z + w * x)
-    out[2, 2] = 1 - 2 * (x * x + y * y)
 
 
 # The kernels that take the whole CompiledModel ``m`` or RunState ``s`` and run at every

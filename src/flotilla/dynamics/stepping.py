@@ -24,7 +24,8 @@ from ..jit import inner_kernel
 from ..integrate.runge_kutta import FACTOR_MAX, FACTOR_MIN, SAFETY
 from ..lines.moordyn_native import couple_step, line_tensions as moordyn_line_tensions
 from ..radiation.convolution import append_history_kernel, history_cache_kernel
-from .compiled import FROM_STEP_CACHE, breakdown_kernel, project_model, quaternion_matrix, rhs_kernel
+from ..conventions import quaternion_matrix
+from .compiled import FROM_STEP_CACHE, breakdown_kernel, project_model, rhs_kernel
 from .event_location import dense_state, fire_events, locate_events
 from .tilt import exceeds_tilt
 

@@ -45,6 +45,8 @@ from llvmlite import ir
 from numba import njit, types
 from numba.core.extending import intrinsic
 
+from ..conventions import quaternion_matrix
+
 SYSTEM, STEP, FAIRLEAD_TENSION, NODE_TENSION = range(4)
 """Entries of ``MoorDynState.handles``: the MoorDyn instance, then the C functions' addresses."""
 
@@ -210,22 +212,6 @@ def accumulate_moordyn(arrays, state, t, position, rotation, velocity, out):
 
 
 @njit(cache=True)
-def _quaternion_rotation(q, out):
-    """Rotation matrix of the unit quaternion q (w, x, y, z) into out (3, 3)
-    (``conventions.quaternion_to_matrix``)."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    out[0, 0] = 1 - 2 * (y * y + z * z)
-    out[0, 1] = 2 * (x * y - w * z)
-    out[0, 2] = 2 * (x * z + w * y)
-    out[1, 0] = 2 * (x * y + w * z)
-    out[1, 1] = 1 - 2 * (x * x + z * z)
-    out[1, 2] = 2 * (y * z - w * x)
-    out[2, 0] = 2 * (x * z - w * y)
-    out[2, 1] = 2 * (y * z + w * x)
-    out[2, 2] = 1 - 2 * (x * x + y * y)
-
-
-@njit(cache=True)
 def _unwrapped(angle, previous):
     """``angle`` [rad] shifted by a multiple of 2 pi to the value nearest ``previous``
     (``moordyn_coupling.moordyn_angles``)."""
@@ -286,7 +272,7 @@ def couple_step(arrays, state, t_new, y, b_count):
     n = x.shape[0]
     for j in range(n):
         k = body[j]
-        _quaternion_rotation(y[3 * b_count + 4 * k:3 * b_count + 4 * k + 4], rotation)
+        quaternion_matrix(y[3 * b_count + 4 * k:3 * b_count + 4 * k + 4], rotation)
         _moordyn_position(y[3 * k:3 * k + 3], rotation, offset[j], x[j], x_new[j])
         for i in range(6):
             rate[j, i] = (x_new[j, i] - x[j, i]) / dt
