@@ -185,12 +185,19 @@ def evaluate_grid(values, derivatives, time_step, t, out):
         i = 0
     elif i > n_int - 1:
         i = n_int - 1
-    tau = x - i
+    _hermite(values, derivatives, i, x - i, time_step, out)
+
+
+@njit(cache=True)
+def _hermite(values, derivatives, row, tau, time_step, out):
+    """The cubic Hermite interpolant between rows ``row`` and ``row + 1`` of ``values`` /
+    ``derivatives`` (m, n) at the fraction ``tau`` of the interval ``time_step`` [s], into
+    ``out`` (n,): the arithmetic :func:`evaluate_grid` and :func:`evaluate_window` share."""
     for c in range(values.shape[1]):
-        v0 = values[i, c]
-        v1 = values[i + 1, c]
-        d0 = derivatives[i, c] * time_step
-        d1 = derivatives[i + 1, c] * time_step
+        v0 = values[row, c]
+        v1 = values[row + 1, c]
+        d0 = derivatives[row, c] * time_step
+        d1 = derivatives[row + 1, c] * time_step
         out[c] = v0 + tau * (d0 + tau * ((3.0 * (v1 - v0) - 2.0 * d0 - d1)
                                          + tau * (2.0 * (v0 - v1) + d0 + d1)))
 
@@ -215,13 +222,7 @@ def evaluate_window(values, derivatives, first, n_intervals, time_step, t, out):
         for c in range(values.shape[1]):
             out[c] = np.nan
         return
-    for c in range(values.shape[1]):
-        v0 = values[row, c]
-        v1 = values[row + 1, c]
-        d0 = derivatives[row, c] * time_step
-        d1 = derivatives[row + 1, c] * time_step
-        out[c] = v0 + tau * (d0 + tau * ((3.0 * (v1 - v0) - 2.0 * d0 - d1)
-                                         + tau * (2.0 * (v0 - v1) + d0 + d1)))
+    _hermite(values, derivatives, row, tau, time_step, out)
 
 
 ExcitationArrays = namedtuple("ExcitationArrays", ["time_step", "n_intervals", "ramp_duration", "active"])
