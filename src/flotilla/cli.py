@@ -56,8 +56,8 @@ class _ProgressBar:
         if p.stage == "compiling":
             self.shown = None
             if p.compiled_functions:
-                from .jit import COLD_COMPILE_FUNCTIONS
-                share = min(99, round(100 * p.compiled_functions / COLD_COMPILE_FUNCTIONS))
+                from .jit import compile_share
+                share = compile_share(p.compiled_functions)
                 self.bar.set_description_str(f"compiling kernels, once per installation: {share:2d} % "
                                              f"({p.compiled_functions} functions)")
             else:
@@ -207,8 +207,8 @@ def cmd_run(args) -> int:
 
                 def shown(p) -> None:
                     if watch.compiled_functions and bar.label != "simulating":
-                        from .jit import COLD_COMPILE_FUNCTIONS
-                        share = min(99, round(100 * watch.compiled_functions / COLD_COMPILE_FUNCTIONS))
+                        from .jit import compile_share
+                        share = compile_share(watch.compiled_functions)
                         bar.label = f"simulating on the reference engine while the kernels compile ({share} %)"
                     bar(p)
 

@@ -151,3 +151,9 @@ COLD_COMPILE_FUNCTIONS = 277
 """About how many functions a cold compile of the compiled engine compiles (numba's compile
 events of ``flotilla compile`` on an empty cache; ``benchmarks/results.md``): the scale of the
 progress shown meanwhile. Approximate: the progress stops short of 100 % if more."""
+
+
+def compile_share(count: int) -> int:
+    """The share [%] of a cold compile that ``count`` compiled functions are (of
+    :data:`COLD_COMPILE_FUNCTIONS`), at most 99 until the compile ends."""
+    return min(99, round(100 * count / COLD_COMPILE_FUNCTIONS))
