@@ -186,7 +186,7 @@ def cmd_run(args) -> int:
     from .results.stream import ResultsStream
     from .engines import first_run
 
-    def run_on(engine: str, progress) -> "xr.Dataset":
+    def run_on(engine: str, progress):
         stream = ResultsStream(output, attributes={"startup_time_s": startup})    # written while it runs
         try:
             return simulate(model, progress=progress, output=stream, engine=engine)
