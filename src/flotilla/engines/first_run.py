@@ -111,7 +111,6 @@ class CompileWatch:
     if another process compiles them) has exited and the cache holds them."""
 
     process: subprocess.Popen | None
-    ready_check: Callable[[], bool] | None = None
     last_check: float = field(default=0.0)
     ready: bool = False
     compiled_functions: int = 0
@@ -136,8 +135,6 @@ class CompileWatch:
         return self.process is not None and self.process.poll() not in (None, 0)
 
     def _cached(self) -> bool:
-        if self.ready_check is not None:
-            return self.ready_check()
         from ..jit import compile_in_progress, kernels_cached
         from .compiled import ENTRY_KERNELS
         return not compile_in_progress(*ENTRY_KERNELS) and kernels_cached(*ENTRY_KERNELS)
